@@ -1,0 +1,118 @@
+"""paci benchmarks: `make bench` runs them all and writes benchmarks/results.json.
+
+Each figure is the median of repeated runs on this machine; the goals come from the issues.
+Timings are measured here, never asserted in tests.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "customization_a.yaml"
+
+
+def _wall(cmd: list[str], repeats: int) -> dict[str, float]:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        subprocess.run(cmd, cwd=ROOT, check=False, capture_output=True)
+        times.append(time.perf_counter() - start)
+    return {"median_s": statistics.median(times), "min_s": min(times), "runs": repeats}
+
+
+def _per_call_us(func: Callable[[], object], calls: int) -> float:
+    samples = []
+    for _ in range(5):
+        start = time.perf_counter()
+        for _ in range(calls):
+            func()
+        samples.append((time.perf_counter() - start) / calls * 1e6)
+    return statistics.median(samples)
+
+
+def bench_cli(repeats: int) -> dict[str, object]:
+    paci = str(Path(sys.executable).parent / "paci")
+    return {
+        "help_wall": {**_wall([paci, "--help"], repeats), "goal_s": 0.3},
+        "validate_customization_a_wall": {
+            **_wall([paci, "validate", str(EXAMPLE)], repeats),
+            "goal_s": 1.0,
+        },
+    }
+
+
+def bench_kinematics() -> dict[str, object]:
+    from paci_cli.kin.collision import CapsuleSet, CollisionWorld, DistanceQuery
+    from paci_cli.kin.ik import solve_ik
+    from paci_cli.kin.robot import load_robot
+    from paci_cli.robots import builtin_description
+    from paci_cli.spec.configurations import obstacle_shapes
+    from paci_cli.spec.load import load_task
+
+    robot = load_robot(builtin_description("edo"))
+    scene = load_task(EXAMPLE).task.scene
+    world = CollisionWorld(robot, obstacle_shapes(scene))
+    rng = np.random.default_rng(0)
+    configurations = [rng.uniform(robot.lower, robot.upper) for _ in range(256)]
+    index = iter(range(10**9))
+
+    def next_q() -> np.ndarray:
+        return configurations[next(index) % len(configurations)]
+
+    human = CapsuleSet(
+        starts=np.array([[0.45, -0.3, 0.12], [0.8, 0.0, 0.0]]),
+        ends=np.array([[0.45, 0.0, 0.12], [0.8, 0.0, 0.6]]),
+        radii=np.array([0.045, 0.18]),
+    )
+    query = DistanceQuery(robot)
+    targets = [robot.tool_pose(q) for q in configurations[:40]]
+    ik_times = []
+    for target in targets:
+        start = time.perf_counter()
+        try:
+            solve_ik(robot, target, np.zeros(robot.nq))
+        except Exception:  # an unreachable sample still costs its time
+            pass
+        ik_times.append((time.perf_counter() - start) * 1e3)
+    return {
+        "fk_us": _per_call_us(lambda: robot.tool_pose(next_q()), 2000),
+        "collision_check_us": _per_call_us(lambda: world.in_collision(next_q()), 2000),
+        "collision_pairs": len(world.geometry.collisionPairs),
+        "distance_to_2_capsules_us": _per_call_us(lambda: query.min_distance(next_q(), human), 500),
+        "ik_ms_median": statistics.median(ik_times),
+        "ik_ms_p90": float(np.percentile(ik_times, 90)),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args()
+    results = {
+        "machine": {
+            "python": platform.python_version(),
+            "processor": platform.processor() or platform.machine(),
+            "cpus": __import__("os").cpu_count(),
+        },
+        "foundation": {**bench_cli(args.repeats), "kinematics": bench_kinematics()},
+    }
+    from paci_cli.io import atomic_write_text
+
+    atomic_write_text(args.out, json.dumps(results, indent=2) + "\n")
+    print(json.dumps(results, indent=2))
+
+
+if __name__ == "__main__":
+    main()

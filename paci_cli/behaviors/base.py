@@ -1,0 +1,116 @@
+"""The common shape of a behaviour: its controllers, cost table and safety distances.
+
+Cost of a controller (paper Eq. 1): ``base + dist / distance + delay * delay_s``, with distance the
+minimum robot-human separation [m] and ``delay_s`` the time spent stopped by an obstacle in this
+segment [s] (the paper counts control cycles; paci uses seconds so a table does not depend on the
+control rate).
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, NamedTuple
+
+from pydantic import Field, field_validator
+from pydantic_core import PydanticCustomError
+
+from paci_cli.registry import did_you_mean
+from paci_cli.spec.common import NonNegativeFloat, PositiveFloat, StrictModel
+
+
+class Cost(NamedTuple):
+    """Coefficients of one controller's cost: base [-], dist [m], delay [1/s]."""
+
+    base: float
+    dist: float
+    delay: float
+
+
+class SafetyDistances(NamedTuple):
+    """Resolved distances of a segment [m]: reaction t, inflation R, emergency, alert."""
+
+    reaction: float
+    inflation: float
+    emergency: float
+    alert: float
+
+    @property
+    def clearance(self) -> float:
+        """D = t - R [m] (paper Fig. 10); must be > 0."""
+        return self.reaction - self.inflation
+
+
+class CostOverride(StrictModel):
+    """Coefficients a task file overrides; omitted ones keep the behaviour's defaults."""
+
+    base: float | None = None
+    dist: NonNegativeFloat | None = None
+    delay: NonNegativeFloat | None = None
+
+
+class BehaviorSpec(StrictModel):
+    """Base of the behaviour models; ``kind`` is the discriminator.
+
+    Distances left out take the task's ``defaults``.
+    """
+
+    kind: str
+    reaction_distance: PositiveFloat | None = None
+    """t [m]: stop when the separation drops to it."""
+    inflation_radius: PositiveFloat | None = None
+    """R [m]: clearance replanned paths keep from the obstacle."""
+    emergency_distance: PositiveFloat | None = None
+    """[m]: below it the fail-safe takes over."""
+    alert_distance: PositiveFloat | None = None
+    """[m]: the alert sounds within it."""
+    costs: dict[str, CostOverride] = Field(default_factory=dict)
+
+    controllers: ClassVar[tuple[str, ...]] = ()
+    default_costs: ClassVar[dict[str, Cost]] = {}
+
+    @classmethod
+    def kind_name(cls) -> str:
+        """The ``kind`` value of this model."""
+        annotation = cls.model_fields["kind"].annotation
+        return str(annotation.__args__[0])  # type: ignore[union-attr]
+
+    @field_validator("costs")
+    @classmethod
+    def _known_controllers(cls, costs: dict[str, CostOverride]) -> dict[str, CostOverride]:
+        for name in costs:
+            if name not in cls.controllers:
+                close = did_you_mean(name, list(cls.controllers))
+                raise PydanticCustomError(
+                    "unknown-controller",
+                    "{kind} has no controller '{name}' (it uses: {controllers})",
+                    {
+                        "kind": cls.kind_name(),
+                        "name": name,
+                        "key": name,
+                        "controllers": ", ".join(cls.controllers),
+                        "hint": f"did you mean '{close}'?" if close else None,
+                    },
+                )
+        return costs
+
+    def distances(
+        self, reaction: float, inflation: float, emergency: float, alert: float
+    ) -> SafetyDistances:
+        """This behaviour's distances, falling back to the given defaults [m]."""
+        return SafetyDistances(
+            self.reaction_distance if self.reaction_distance is not None else reaction,
+            self.inflation_radius if self.inflation_radius is not None else inflation,
+            self.emergency_distance if self.emergency_distance is not None else emergency,
+            self.alert_distance if self.alert_distance is not None else alert,
+        )
+
+    def cost_table(self) -> dict[str, Cost]:
+        """The resolved cost table: defaults with this file's overrides applied."""
+        table = dict(self.default_costs)
+        for name, override in self.costs.items():
+            base = table[name]
+            table[name] = Cost(
+                base.base if override.base is None else override.base,
+                base.dist if override.dist is None else override.dist,
+                base.delay if override.delay is None else override.delay,
+            )
+        return table

@@ -1,0 +1,1 @@
+"""The command-line interface: one thin module per command over :mod:`paci_cli.api`."""

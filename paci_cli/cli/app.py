@@ -1,0 +1,41 @@
+"""The ``paci`` command: a typer app whose commands live one per module."""
+
+from __future__ import annotations
+
+import typer
+
+from paci_cli import __version__
+from paci_cli.cli import kinds, schema, validate
+
+app = typer.Typer(
+    name="paci",
+    help="Reactive behaviour intelligence for collaborative robot cells (PACI).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        print(f"paci {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Show the version and exit."
+    ),
+) -> None:
+    """Reactive behaviour intelligence for collaborative robot cells (PACI)."""
+
+
+app.command()(validate.validate)
+app.command()(schema.schema)
+app.command()(kinds.kinds)
+
+
+def main() -> None:
+    """Console-script entry point."""
+    app()

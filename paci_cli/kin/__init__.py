@@ -1,0 +1,1 @@
+"""Kinematics, collision and planning: the only importer of pinocchio, coal, ompl, toppra."""

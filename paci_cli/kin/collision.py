@@ -1,0 +1,186 @@
+"""Collision and distance queries of the robot against itself, the static scene and capsules."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from paci_cli.kin.robot import FloatArray, RobotModel
+
+
+@dataclass(frozen=True, slots=True)
+class ObstacleShape:
+    """A static obstacle, independent of the task-file models.
+
+    Attributes:
+        name: shown in messages.
+        kind: ``box`` (dims = size x, y, z), ``cylinder`` / ``capsule`` (dims = radius, length
+            along local z; for a capsule the length of its cylindrical part), ``sphere``
+            (dims = radius) [m].
+        translation: centre in the robot base frame [m].
+        quaternion: orientation (x, y, z, w).
+    """
+
+    name: str
+    kind: str
+    dims: tuple[float, ...]
+    translation: tuple[float, float, float]
+    quaternion: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+
+    def geometry(self) -> coal.CollisionGeometry:
+        """The coal geometry of this shape."""
+        if self.kind == "box":
+            return coal.Box(*self.dims)
+        if self.kind == "cylinder":
+            return coal.Cylinder(self.dims[0], self.dims[1])
+        if self.kind == "capsule":
+            return coal.Capsule(self.dims[0], self.dims[1])
+        if self.kind == "sphere":
+            return coal.Sphere(self.dims[0])
+        raise ValueError(f"unknown obstacle kind {self.kind!r}")
+
+    def placement(self) -> pin.SE3:
+        """The pose of this shape in the base frame."""
+        x, y, z, w = self.quaternion
+        rotation = pin.Quaternion(w, x, y, z).normalized().matrix()
+        return pin.SE3(rotation, np.array(self.translation, dtype=float))
+
+
+@dataclass(frozen=True, slots=True)
+class Contact:
+    """A colliding pair, by the names a user knows: robot links and obstacles."""
+
+    first: str
+    second: str
+
+    def __str__(self) -> str:
+        return f"{self.first} with {self.second}"
+
+
+class CollisionWorld:
+    """The robot and a static scene, with the pairs worth checking.
+
+    Checked pairs: the robot's self-collision pairs (see RobotModel) and every moving robot
+    geometry against every obstacle. Geometry fixed to the base never collides with the scene
+    (the robot is mounted on it).
+    """
+
+    def __init__(self, robot: RobotModel, obstacles: Sequence[ObstacleShape]) -> None:
+        self.robot = robot
+        self.model = robot.model
+        self.data = robot.model.createData()
+        self.geometry = pin.GeometryModel()
+        self.owner: list[str] = []
+        for obj, info in zip(robot.collision_model.geometryObjects, robot.geometries, strict=True):
+            self.geometry.addGeometryObject(
+                pin.GeometryObject(obj.name, obj.parentJoint, obj.placement, obj.geometry)
+            )
+            self.owner.append(info.link)
+        robot_count = len(self.owner)
+        for shape in obstacles:
+            self.geometry.addGeometryObject(
+                pin.GeometryObject(f"obstacle:{shape.name}", 0, shape.placement(), shape.geometry())
+            )
+            self.owner.append(shape.name)
+        for i, j in robot.self_pairs:
+            self.geometry.addCollisionPair(pin.CollisionPair(i, j))
+        for i, info in enumerate(robot.geometries):
+            if info.joint == 0:
+                continue
+            for k in range(robot_count, len(self.owner)):
+                self.geometry.addCollisionPair(pin.CollisionPair(i, k))
+        self.geometry_data = self.geometry.createData()
+
+    def in_collision(self, q: FloatArray) -> bool:
+        """True when configuration ``q`` [rad] collides (stops at the first contact)."""
+        return bool(
+            pin.computeCollisions(self.model, self.data, self.geometry, self.geometry_data, q, True)
+        )
+
+    def contacts(self, q: FloatArray) -> list[Contact]:
+        """Every colliding pair at configuration ``q`` [rad], by link and obstacle names."""
+        pin.computeCollisions(self.model, self.data, self.geometry, self.geometry_data, q, False)
+        found: dict[tuple[str, str], None] = {}
+        for k, pair in enumerate(self.geometry.collisionPairs):
+            if self.geometry_data.collisionResults[k].isCollision():
+                found[(self.owner[pair.first], self.owner[pair.second])] = None
+        return [Contact(a, b) for a, b in found]
+
+
+@dataclass(frozen=True, slots=True)
+class CapsuleSet:
+    """Capsules given by segment end points and radii (e.g. the human's body parts) [m]."""
+
+    starts: FloatArray
+    ends: FloatArray
+    radii: FloatArray
+
+
+def _capsule_placement(start: FloatArray, end: FloatArray) -> tuple[pin.SE3, float]:
+    axis = end - start
+    length = float(np.linalg.norm(axis))
+    centre = (start + end) / 2.0
+    if length < 1e-12:
+        return pin.SE3(np.eye(3), centre), 0.0
+    z = axis / length
+    rotation = pin.Quaternion.FromTwoVectors(np.array([0.0, 0.0, 1.0]), z).matrix()
+    return pin.SE3(rotation, centre), length
+
+
+class DistanceQuery:
+    """Minimum distance between the robot's moving geometry and a set of capsules.
+
+    The capsules live in a pinocchio GeometryModel beside the robot's shapes, paired only with
+    the moving robot shapes; each query moves and resizes them in place and lets
+    ``pin.computeDistances`` evaluate every pair in C++ (no Python loop over pairs).
+    """
+
+    def __init__(self, robot: RobotModel) -> None:
+        self.robot = robot
+        self.data = robot.model.createData()
+        self.moving = [i for i, g in enumerate(robot.geometries) if g.joint != 0]
+        self._slots = -1
+        self._shapes: list[coal.Capsule] = []
+
+    def _allocate(self, count: int) -> None:
+        robot = self.robot
+        self.geometry = pin.GeometryModel()
+        for obj in robot.collision_model.geometryObjects:
+            self.geometry.addGeometryObject(
+                pin.GeometryObject(obj.name, obj.parentJoint, obj.placement, obj.geometry)
+            )
+        base = len(robot.geometries)
+        self._shapes = []
+        for k in range(count):
+            shape = coal.Capsule(0.01, 0.0)
+            self._shapes.append(shape)
+            self.geometry.addGeometryObject(
+                pin.GeometryObject(f"capsule:{k}", 0, pin.SE3.Identity(), shape)
+            )
+            for i in self.moving:
+                self.geometry.addCollisionPair(pin.CollisionPair(i, base + k))
+        self.geometry_data = self.geometry.createData()
+        self._base = base
+        self._slots = count
+
+    def min_distance(self, q: FloatArray, capsules: CapsuleSet) -> float:
+        """Smallest signed distance [m] (negative: penetration); +inf with no capsules."""
+        count = len(capsules.radii)
+        if count == 0:
+            return float("inf")
+        if count != self._slots:
+            self._allocate(count)
+        for k in range(count):
+            placement, length = _capsule_placement(capsules.starts[k], capsules.ends[k])
+            shape = self._shapes[k]
+            shape.radius = float(capsules.radii[k])
+            shape.halfLength = length / 2.0
+            self.geometry.geometryObjects[self._base + k].placement = placement
+        best = pin.computeDistances(
+            self.robot.model, self.data, self.geometry, self.geometry_data, q
+        )
+        return float(self.geometry_data.distanceResults[best].min_distance)

@@ -1,0 +1,1 @@
+"""The Comau e.DO: URDF, description and the generator that writes them."""

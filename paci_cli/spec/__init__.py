@@ -1,0 +1,1 @@
+"""Task files: models (pydantic v2), the strict YAML loader, `extends`, and semantic checks."""

@@ -1,0 +1,59 @@
+"""From the task's ``robot:`` block to a robot description (built-in or URDF)."""
+
+from __future__ import annotations
+
+from paci_cli.errors import Diagnostic
+from paci_cli.robots import (
+    BUILTIN_ROBOTS,
+    GripperDescription,
+    RobotDescription,
+    builtin_description,
+)
+from paci_cli.spec.load import LoadedTask
+
+
+def describe_robot(loaded: LoadedTask) -> tuple[RobotDescription | None, list[Diagnostic]]:
+    """Return the robot description a task names, or the diagnostics why there is none."""
+    spec = loaded.task.robot
+    if isinstance(spec.model, str):
+        if spec.model not in BUILTIN_ROBOTS:
+            close = BUILTIN_ROBOTS.suggest(spec.model)
+            hint = f"did you mean '{close}'?" if close else None
+            hint = hint or "built-in models: " + ", ".join(BUILTIN_ROBOTS.kinds())
+            hint += " (or give {urdf: path, tool_frame: ..., acceleration_limits: [...]})"
+            return None, [
+                loaded.diagnostic(
+                    ("robot", "model"), "unknown-robot", f"no built-in robot '{spec.model}'", hint
+                )
+            ]
+        return builtin_description(spec.model), []
+    urdf = spec.model
+    problems: list[Diagnostic] = []
+    base = loaded.base_dir("robot", "model", "urdf")
+    for key in ("urdf", "srdf"):
+        name = getattr(urdf, key)
+        if name is not None and not (base / name).is_file():
+            problems.append(
+                loaded.diagnostic(
+                    ("robot", "model", key),
+                    "file-not-found",
+                    f"robot.model.{key}: no such file '{name}'",
+                    "paths resolve from the folder of the task file that names them",
+                )
+            )
+    if problems:
+        return None, problems
+    gripper = GripperDescription(**urdf.gripper.model_dump()) if urdf.gripper is not None else None
+    return (
+        RobotDescription(
+            name=urdf.urdf,
+            urdf=urdf.urdf,
+            srdf=urdf.srdf,
+            tool_frame=urdf.tool_frame,
+            velocity_limits=list(urdf.velocity_limits) if urdf.velocity_limits else None,
+            acceleration_limits=list(urdf.acceleration_limits),
+            gripper=gripper,
+            base_dir=str(base),
+        ),
+        [],
+    )

@@ -1,0 +1,147 @@
+"""The task file model: the user's program of segments (DESIGN §3, docs/task-file.md)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
+
+from pydantic import Field, field_validator
+
+from paci_cli.behaviors import BEHAVIORS
+from paci_cli.behaviors.base import BehaviorSpec
+from paci_cli.spec.common import (
+    FiniteFloat,
+    Identifier,
+    JointVector,
+    PositiveFloat,
+    Scale,
+    StrictModel,
+)
+from paci_cli.spec.geometry import Scene
+from paci_cli.spec.planners import PlannerName
+from paci_cli.techniques import TECHNIQUES
+from paci_cli.techniques.base import TechniqueSpec
+
+TASK_FILE_VERSION = 1
+
+
+class Units(StrictModel):
+    """Units of the file: ``angles`` (joint values, rpy, joint limits) in ``rad`` or ``deg``."""
+
+    angles: Literal["rad", "deg"] = "rad"
+
+
+class Gripper(StrictModel):
+    """The gripper of a URDF robot: opening range [m] and finger speed [m/s]."""
+
+    min_width: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
+    max_width: PositiveFloat
+    speed: PositiveFloat
+
+
+class UrdfRobot(StrictModel):
+    """A robot given by a URDF file (paths relative to the task file's folder)."""
+
+    urdf: Annotated[str, Field(min_length=1)]
+    srdf: str | None = None
+    """SRDF whose ``disable_collisions`` entries remove self-collision pairs."""
+    tool_frame: Identifier
+    acceleration_limits: JointVector
+    """Joint acceleration limits (file's angle unit per s^2); URDF has none."""
+    velocity_limits: JointVector | None = None
+    """Overrides the URDF's joint velocity limits (file's angle unit per s)."""
+    gripper: Gripper | None = None
+
+
+class RobotSpec(StrictModel):
+    """Which robot, its home configuration and global speed scaling."""
+
+    model: Identifier | UrdfRobot = "edo"
+    """A built-in model name (``edo``) or ``{urdf: ...}``."""
+    home: JointVector | None = None
+    """Home configuration (file's angle unit); the model's own when omitted."""
+    velocity_scale: Scale = 1.0
+    acceleration_scale: Scale = 1.0
+
+
+class Defaults(StrictModel):
+    """Values every segment takes unless it overrides them."""
+
+    reaction_distance: PositiveFloat = 0.15
+    """t [m]: the robot reacts (stops) when the separation drops to it."""
+    inflation_radius: PositiveFloat = 0.10
+    """R [m]: clearance that replanned paths keep from the obstacle; d = t - R must be > 0."""
+    emergency_distance: PositiveFloat = 0.03
+    """[m]: below this separation the fail-safe takes over."""
+    alert_distance: PositiveFloat = 0.30
+    """[m]: the alert controller sounds within this separation."""
+    planner: PlannerName = "RRTConnect"
+    planning_time: PositiveFloat = 1.0
+    """Planning budget per segment [s]."""
+    connection_tolerance: PositiveFloat = 1e-3
+    """[rad]: segments whose ends differ by more than this get a connection segment."""
+
+
+def _technique_union() -> Any:
+    members = tuple(entry.value for entry in TECHNIQUES)
+    return Annotated[Union[members], Field(discriminator="technique")]  # noqa: UP007
+
+
+def _behavior_union() -> Any:
+    members = tuple(entry.value for entry in BEHAVIORS)
+    return Annotated[Union[members], Field(discriminator="kind")]  # noqa: UP007
+
+
+TechniqueUnion = _technique_union()
+BehaviorUnion = _behavior_union()
+
+
+class Segment(StrictModel):
+    """One subtask: an offline planning technique and an online behaviour."""
+
+    id: Identifier
+    description: str | None = None
+    if TYPE_CHECKING:  # the static view: the families' base classes
+        plan: TechniqueSpec
+        behavior: BehaviorSpec
+    else:  # the runtime view: discriminated unions of every registered kind
+        plan: TechniqueUnion
+        behavior: BehaviorUnion
+
+    @field_validator("behavior", mode="before")
+    @classmethod
+    def _shorthand(cls, value: Any) -> Any:
+        """Accept ``behavior: limited_time_stop`` for ``behavior: {kind: limited_time_stop}``."""
+        return {"kind": value} if isinstance(value, str) else value
+
+
+class Task(StrictModel):
+    """A task file: robot, scene, defaults and the ordered segments."""
+
+    version: Literal[1]
+    name: Annotated[str, Field(min_length=1)]
+    description: str | None = None
+    extends: str | None = None
+    """Parent task file this one overrides (already merged in a loaded task)."""
+    units: Units = Units()
+    robot: RobotSpec = RobotSpec()
+    scene: Scene = Scene()
+    defaults: Defaults = Defaults()
+    segments: Annotated[list[Segment], Field(min_length=1)]
+
+
+def angle_scale(units: Units) -> float:
+    """Radians per unit of the file's angles."""
+    return 3.141592653589793 / 180.0 if units.angles == "deg" else 1.0
+
+
+__all__ = [
+    "Defaults",
+    "FiniteFloat",
+    "Gripper",
+    "RobotSpec",
+    "Segment",
+    "Task",
+    "Units",
+    "UrdfRobot",
+    "angle_scale",
+]

@@ -1,0 +1,28 @@
+"""Human occupancy volumes (after Pellegrinelli et al. 2016): least expected execution time."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from paci_cli.spec.targets import Target
+from paci_cli.techniques._motion import PlannedMotionSpec
+from paci_cli.techniques.base import TargetRef
+
+
+class Spec(PlannedMotionSpec):
+    """Start, goal and occupancy volumes; picks the path of least expected execution time."""
+
+    technique: Literal["human_occupancy_volumes"]
+    goal: Target
+    volumes: Annotated[str, Field(min_length=1)]
+    """Occupancy volume file, relative to the task file's folder."""
+    thresholds: Annotated[list[Annotated[float, Field(ge=0.0, le=1.0)]], Field(min_length=1)] | (
+        None
+    ) = None
+    """Probability thresholds of the candidate paths; ``None``: those of the volume file."""
+
+    def targets(self) -> list[TargetRef]:
+        """The goal."""
+        return [TargetRef(("goal",), self.goal)]

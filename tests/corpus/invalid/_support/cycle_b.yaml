@@ -1,0 +1,3 @@
+version: 1
+name: cycle-b
+extends: ../extends_cycle.yaml

@@ -1,0 +1,6 @@
+version: 1
+name: parent-in-radians
+segments:
+  - id: reach
+    plan: {technique: user_defined, goal: {joints: [0.5, 0.6, 0.8, 0, 0.9, 0]}}
+    behavior: limited_time_stop

@@ -1,0 +1,2 @@
+# placeholder occupancy volumes (their format is validated by the human_occupancy_volumes issue)
+boxes: []

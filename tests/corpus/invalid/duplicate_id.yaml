@@ -1,0 +1,10 @@
+# two segments with the same id
+version: 1
+name: t
+segments:
+  - id: s1
+    plan: {technique: user_defined, goal: {joints: [0.5, 0.6, 0.8, 0, 0.9, 0]}}
+    behavior: limited_time_stop
+  - id: s1
+    plan: {technique: user_defined, goal: {joints: [0, 0, 0, 0, 0, 0]}}
+    behavior: limited_time_stop

@@ -1,0 +1,7 @@
+# NaN is not a joint value
+version: 1
+name: t
+segments:
+  - id: s1
+    plan: {technique: user_defined, goal: {joints: [0.5, .nan, 0.8, 0, 0.9, 0]}}
+    behavior: limited_time_stop

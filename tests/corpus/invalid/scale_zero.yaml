@@ -1,0 +1,8 @@
+# a zero scale would never move
+version: 1
+name: t
+robot: {acceleration_scale: 0}
+segments:
+  - id: s1
+    plan: {technique: user_defined, goal: {joints: [0.5, 0.6, 0.8, 0, 0.9, 0]}}
+    behavior: limited_time_stop

@@ -1,0 +1,7 @@
+# a cost for a controller the behaviour does not use
+version: 1
+name: t
+segments:
+  - id: s1
+    plan: {technique: user_defined, goal: {joints: [0.5, 0.6, 0.8, 0, 0.9, 0]}}
+    behavior: {kind: limited_time_stop, costs: {stop_and_goo: {delay: 2}}}

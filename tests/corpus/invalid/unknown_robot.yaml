@@ -1,0 +1,8 @@
+# misspelt robot model
+version: 1
+name: t
+robot: {model: edoo}
+segments:
+  - id: s1
+    plan: {technique: user_defined, goal: {joints: [0.5, 0.6, 0.8, 0, 0.9, 0]}}
+    behavior: limited_time_stop

@@ -1,0 +1,7 @@
+# misspelt technique
+version: 1
+name: t
+segments:
+  - id: s1
+    plan: {technique: user_define, goal: {joints: [0, 0, 0, 0, 0, 0]}}
+    behavior: limited_time_stop

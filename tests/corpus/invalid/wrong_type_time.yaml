@@ -1,0 +1,7 @@
+# planning_time must be a number of seconds
+version: 1
+name: t
+segments:
+  - id: s1
+    plan: {technique: user_defined, goal: {joints: [0.5, 0.6, 0.8, 0, 0.9, 0]}, planning_time: fast}
+    behavior: limited_time_stop

@@ -1,0 +1,7 @@
+# a position needs three coordinates
+version: 1
+name: t
+segments:
+  - id: s1
+    plan: {technique: user_defined, goal: {pose: {xyz: [0.35, 0.1], rpy: [0, 3.14, 0]}}}
+    behavior: limited_time_stop

@@ -1,0 +1,8 @@
+# inconsistent indentation
+version: 1
+name: t
+segments:
+  - id: s1
+    plan:
+      technique: user_defined
+     goal: {joints: [0, 0, 0, 0, 0, 0]}
