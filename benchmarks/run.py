@@ -7,6 +7,7 @@ Timings are measured here, never asserted in tests.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import platform
 import statistics
@@ -54,7 +55,7 @@ def bench_cli(repeats: int) -> dict[str, object]:
 
 def bench_kinematics() -> dict[str, object]:
     from paci_cli.kin.collision import CapsuleSet, CollisionWorld, DistanceQuery
-    from paci_cli.kin.ik import solve_ik
+    from paci_cli.kin.ik import IkFailed, solve_ik
     from paci_cli.kin.robot import load_robot
     from paci_cli.robots import builtin_description
     from paci_cli.spec.configurations import obstacle_shapes
@@ -80,10 +81,8 @@ def bench_kinematics() -> dict[str, object]:
     ik_times = []
     for target in targets:
         start = time.perf_counter()
-        try:
+        with contextlib.suppress(IkFailed):  # an unreachable sample still costs its time
             solve_ik(robot, target, np.zeros(robot.nq))
-        except Exception:  # an unreachable sample still costs its time
-            pass
         ik_times.append((time.perf_counter() - start) * 1e3)
     return {
         "fk_us": _per_call_us(lambda: robot.tool_pose(next_q()), 2000),
