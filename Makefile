@@ -13,9 +13,12 @@ $(STAMP): pyproject.toml constraints.txt
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[dev]'
 	touch $(STAMP)
 
-## demo: create the environment, then validate both examples and print their segment tables
+## demo: create the environment, validate both examples, compile them and print the tables
 demo: $(STAMP)
 	$(BIN)/paci validate --table $(EXAMPLES)
+	mkdir -p out
+	$(BIN)/paci compile examples/customization_a.yaml -o out/customization_a.plan.json
+	$(BIN)/paci compile examples/customization_b.yaml -o out/customization_b.plan.json
 
 ## test: lint, type checks and the whole test suite
 test: lint typecheck unit
@@ -37,6 +40,7 @@ bench: $(STAMP)
 ## schemas: rewrite the committed JSON Schemas
 schemas: $(STAMP)
 	$(BIN)/paci schema -o schemas
+	$(BIN)/python tools/write_diagnostics_doc.py
 
 ## goldens: rewrite the expected diagnostics of the invalid task-file corpus
 goldens: $(STAMP)

@@ -94,6 +94,64 @@ def bench_kinematics() -> dict[str, object]:
     }
 
 
+def bench_compile(repeats: int) -> dict[str, object]:
+    from paci_cli.compile.pipeline import CompileOptions, compile_loaded
+    from paci_cli.spec.load import load_task
+
+    out: dict[str, object] = {}
+    for name in ("customization_a", "customization_b"):
+        loaded = load_task(ROOT / "examples" / f"{name}.yaml")
+        compile_loaded(loaded)  # warm: imports, robot model cache
+        totals, stages, per_segment = [], [], []
+        for _ in range(max(5, repeats)):
+            plan = compile_loaded(loaded, CompileOptions(seed=1))
+            totals.append(plan.timings["total_s"] * 1e3)
+            stages.append(plan.timings)
+            per_segment.append(
+                [
+                    (s.stats.ik_s + s.stats.planning_s + s.stats.shortening_s + s.stats.retiming_s)
+                    * 1e3
+                    for s in plan.segments
+                ]
+            )
+        out[f"{name}_warm"] = {
+            "total_ms_median": statistics.median(totals),
+            "total_ms_min": min(totals),
+            "runs": len(totals),
+            "goal_ms": 80.0,
+            "stages_ms_median": {
+                k: statistics.median(t[k] for t in stages) * 1e3 for k in stages[0]
+            },
+            "per_segment_ms_median": statistics.median(
+                statistics.median(run) for run in per_segment
+            ),
+            "segments": len(plan.segments),
+        }
+    blocked = load_task(ROOT / "tests" / "corpus" / "compile" / "blocked.yaml")
+    ratios = []
+    for seed in range(1, 11):
+        plan = compile_loaded(blocked, CompileOptions(seed=seed))
+        across = plan.segments[1].stats
+        ratios.append(across.path_length / across.straight_length)
+    out["blocked_path_length_ratio"] = {
+        "median": statistics.median(ratios),
+        "max": max(ratios),
+        "seeds": 10,
+        "goal": 1.3,
+        "task": "tests/corpus/compile/blocked.yaml segment 'across' (RRTConnect)",
+    }
+    return out
+
+
+def bench_compile_cli(repeats: int) -> dict[str, object]:
+    import tempfile
+
+    paci = str(Path(sys.executable).parent / "paci")
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [paci, "compile", str(EXAMPLE), "-o", f"{tmp}/plan.json", "--quiet"]
+        return {"cold_cli_customization_a": {**_wall(cmd, repeats), "goal_s": 2.0}}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
@@ -106,6 +164,7 @@ def main() -> None:
             "cpus": __import__("os").cpu_count(),
         },
         "foundation": {**bench_cli(args.repeats), "kinematics": bench_kinematics()},
+        "compile": {**bench_compile(args.repeats), **bench_compile_cli(args.repeats)},
     }
     from paci_cli.io import atomic_write_text
 

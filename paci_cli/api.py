@@ -6,12 +6,16 @@ Functions here never print and never exit; they return results or raise :class:`
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from paci_cli.errors import Diagnostic, RobotModelError, TaskFileError, sort_diagnostics
+from paci_cli.errors import Diagnostic, TaskFileError, sort_diagnostics
 from paci_cli.spec.load import LoadedTask, load_task
+
+if TYPE_CHECKING:
+    from paci_cli.plan.model import Plan
 
 
 @dataclass
@@ -47,8 +51,7 @@ def validate_task_file(
         display: the name to report it by (defaults to ``str(path)``).
         kinematics: also load the robot model and check every configuration.
     """
-    from paci_cli.spec import checks
-    from paci_cli.spec.robot import describe_robot
+    from paci_cli.spec.validation import check_task
 
     name = display if display is not None else str(path)
     report = ValidationReport(name)
@@ -58,27 +61,7 @@ def validate_task_file(
         report.diagnostics = sort_diagnostics(exc.diagnostics)
         return report
     report.loaded = loaded
-    problems: list[Diagnostic] = []
-    problems += checks.check_ids(loaded)
-    problems += checks.check_locations(loaded)
-    problems += checks.check_files(loaded)
-    problems += checks.check_behaviors(loaded)
-    problems += checks.check_distances(loaded)
-    description, robot_problems = describe_robot(loaded)
-    problems += robot_problems
-    if description is not None:
-        problems += checks.check_gripper(loaded, description)
-        if kinematics:
-            from paci_cli.kin.robot import load_robot
-            from paci_cli.spec.configurations import resolve_configurations
-
-            try:
-                robot = load_robot(description)
-            except RobotModelError as exc:
-                problems.append(loaded.diagnostic(("robot", "model"), "robot-model", str(exc)))
-            else:
-                problems += resolve_configurations(loaded, robot)[2]
-    report.diagnostics = sort_diagnostics(problems)
+    report.diagnostics = check_task(loaded, kinematics)[0]
     return report
 
 
@@ -130,3 +113,42 @@ def list_kinds() -> list[KindInfo]:
     ):
         out += [KindInfo(family, e.kind, e.doc) for e in registry]
     return out
+
+
+def compile_task(
+    path: Path,
+    out: Path | None = None,
+    seed: int = 1,
+    step: float = 0.01,
+    display: str | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> Plan:
+    """Compile a task file into a plan; write it atomically to ``out`` when given.
+
+    Args:
+        path: the task file.
+        out: where to write the plan (nothing is written if compilation fails).
+        seed: seed of the planners; the same task and seed give the same trajectories.
+        step: trajectory sample step [s].
+        display: name of the task file in diagnostics.
+        progress: called after each segment with (done, total, segment id).
+
+    Raises:
+        TaskFileError: the task does not validate.
+        PlanningError: segments cannot be planned.
+    """
+    from paci_cli.compile.pipeline import CompileOptions, compile_loaded
+    from paci_cli.plan.io import seal, write_plan
+
+    loaded = load_task(path, display if display is not None else str(path))
+    plan = compile_loaded(loaded, CompileOptions(seed=seed, step=step), progress)
+    if out is not None:
+        write_plan(plan, out)
+    return seal(plan)
+
+
+def read_plan(path: Path, display: str | None = None) -> Plan:
+    """Read and check a plan file (format, version, schema, integrity)."""
+    from paci_cli.plan.io import read_plan as _read
+
+    return _read(path, display)

@@ -47,6 +47,12 @@ CODES: dict[str, str] = {
     "unreachable": "no inverse-kinematics solution reaches the pose within the joint limits",
     "collision": "a configuration collides with the scene or with the robot itself",
     "robot-model": "the robot model (URDF/SRDF) cannot be loaded",
+    "plan-file": "a plan file that is malformed, of another version, edited, or for another robot",
+    "no-path": "the planner found no collision-free path within its time budget",
+    "line-unreachable": "a straight tool line leaves the reachable space or jumps IK branches",
+    "line-collision": "a straight tool line collides",
+    "retime": "no time parameterisation within the limits was found",
+    "unsupported": "a feature this version of paci validates but cannot carry out yet",
 }
 
 

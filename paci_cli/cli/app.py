@@ -5,7 +5,7 @@ from __future__ import annotations
 import typer
 
 from paci_cli import __version__
-from paci_cli.cli import kinds, schema, validate
+from paci_cli.cli import compile, kinds, plan, schema, validate
 
 app = typer.Typer(
     name="paci",
@@ -32,6 +32,8 @@ def _root(
 
 
 app.command()(validate.validate)
+app.command()(compile.compile)
+app.add_typer(plan.app, name="plan")
 app.command()(schema.schema)
 app.command()(kinds.kinds)
 

@@ -2,12 +2,24 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from rich.console import Console
 from rich.table import Table
 
 from paci_cli.spec.load import LoadedTask
 from paci_cli.spec.targets import JointTarget, LocationTarget, PoseTarget
 from paci_cli.techniques import tool_operation
+
+if TYPE_CHECKING:
+    from paci_cli.plan.model import Plan
+
+
+def _console(console: Console | None) -> Console:
+    if console is not None:
+        return console
+    console = Console()
+    return console if console.is_terminal else Console(width=120)
 
 
 def _target_text(target: object) -> str:
@@ -23,10 +35,7 @@ def _target_text(target: object) -> str:
 
 def print_segment_table(loaded: LoadedTask, console: Console | None = None) -> None:
     """Print one row per segment: technique, what it does, behaviour, t and R."""
-    if console is None:
-        console = Console()
-        if not console.is_terminal:
-            console = Console(width=120)
+    console = _console(console)
     task = loaded.task
     table = Table(title=f"{task.name} ({loaded.display})", title_justify="left")
     for column in ("#", "id", "technique", "goal / action", "behavior", "t [m]", "R [m]"):
@@ -53,5 +62,30 @@ def print_segment_table(loaded: LoadedTask, console: Console | None = None) -> N
             segment.behavior.kind,
             "-" if contact else f"{dist.reaction:g}",
             "-" if contact else f"{dist.inflation:g}",
+        )
+    console.print(table)
+
+
+def print_plan_table(plan: Plan, console: Console | None = None) -> None:
+    """One row per plan segment: kind, technique, planner, planning time, duration."""
+    console = _console(console)
+    table = Table(title=f"plan of {plan.task.name}", title_justify="left")
+    columns = ("#", "id", "kind", "technique", "planner", "planning [ms]", "duration [s]")
+    for column in columns:
+        numeric = column in ("#", "planning [ms]", "duration [s]")
+        table.add_column(column, justify="right" if numeric else "left")
+    for s in plan.segments:
+        st = s.stats
+        planner = st.planner or ("straight" if st.straight_line else "waypoints")
+        if s.kind == "tool" and s.tool is not None:
+            planner = s.tool.action
+        planning = (st.ik_s + st.planning_s + st.shortening_s + st.retiming_s) * 1000
+        duration = (
+            "wait"
+            if s.tool is not None and s.tool.action == "wait"
+            else f"{s.nominal_duration:.2f}"
+        )
+        table.add_row(
+            str(s.index + 1), s.id, s.kind, s.technique, planner, f"{planning:.1f}", duration
         )
     console.print(table)

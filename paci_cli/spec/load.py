@@ -32,14 +32,14 @@ class LoadedTask:
         path: the file that was loaded.
         display: its name as the user gave it.
         data: the merged source data; ``locate(data, loc)`` gives ``file:line:col``.
-        chain: display names of the file and the files it extends, child first.
+        chain: (display name, path) of the file and of the files it extends, child first.
     """
 
     task: Task
     path: Path
     display: str
     data: LocDict
-    chain: list[str] = field(default_factory=list)
+    chain: list[tuple[str, Path]] = field(default_factory=list)
 
     def mark(self, *loc: str | int, key: bool = False) -> Mark:
         """Position of the value (or key) at ``loc``; the nearest enclosing one if absent."""
@@ -143,7 +143,7 @@ def _file_problem(display: str, code: str, message: str) -> TaskFileError:
 
 def load_task_data(
     path: Path, display: str, _stack: tuple[Path, ...] = ()
-) -> tuple[LocDict, list[str]]:
+) -> tuple[LocDict, list[tuple[str, Path]]]:
     """Read a task file and everything it extends; return the merged data and the file chain.
 
     Raises:
@@ -171,7 +171,7 @@ def load_task_data(
         )
     parent_name = data.get("extends")
     if parent_name is None:
-        return data, [display]
+        return data, [(display, path)]
     mark = data.value_marks["extends"]
     if not isinstance(parent_name, str) or not parent_name:
         raise TaskFileError(
@@ -226,7 +226,7 @@ def load_task_data(
                 )
             ],
         )
-    return merge_task_data(parent, data), [display, *chain]
+    return merge_task_data(parent, data), [(display, path), *chain]
 
 
 def validate_task_data(data: LocDict, display: str) -> Task:

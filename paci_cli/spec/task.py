@@ -63,6 +63,20 @@ class RobotSpec(StrictModel):
     acceleration_scale: Scale = 1.0
 
 
+def _technique_union() -> Any:
+    members = tuple(entry.value for entry in TECHNIQUES)
+    return Annotated[Union[members], Field(discriminator="technique")]  # noqa: UP007
+
+
+def _behavior_union() -> Any:
+    members = tuple(entry.value for entry in BEHAVIORS)
+    return Annotated[Union[members], Field(discriminator="kind")]  # noqa: UP007
+
+
+TechniqueUnion = _technique_union()
+BehaviorUnion = _behavior_union()
+
+
 class Defaults(StrictModel):
     """Values every segment takes unless it overrides them."""
 
@@ -79,20 +93,16 @@ class Defaults(StrictModel):
     """Planning budget per segment [s]."""
     connection_tolerance: PositiveFloat = 1e-3
     """[rad]: segments whose ends differ by more than this get a connection segment."""
+    if TYPE_CHECKING:
+        connection_behavior: BehaviorSpec | None = None
+    else:
+        connection_behavior: BehaviorUnion | None = None
+    """Behaviour of inserted connection segments; by default that of the next segment."""
 
-
-def _technique_union() -> Any:
-    members = tuple(entry.value for entry in TECHNIQUES)
-    return Annotated[Union[members], Field(discriminator="technique")]  # noqa: UP007
-
-
-def _behavior_union() -> Any:
-    members = tuple(entry.value for entry in BEHAVIORS)
-    return Annotated[Union[members], Field(discriminator="kind")]  # noqa: UP007
-
-
-TechniqueUnion = _technique_union()
-BehaviorUnion = _behavior_union()
+    @field_validator("connection_behavior", mode="before")
+    @classmethod
+    def _connection_shorthand(cls, value: Any) -> Any:
+        return {"kind": value} if isinstance(value, str) else value
 
 
 class Segment(StrictModel):

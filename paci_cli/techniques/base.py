@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
-from typing import ClassVar, NamedTuple
+from typing import TYPE_CHECKING, ClassVar, NamedTuple
 
 from paci_cli.spec.common import StrictModel
 from paci_cli.spec.targets import AnyTarget
+
+if TYPE_CHECKING:
+    from paci_cli.compile.job import PlannedSegment, SegmentJob
 
 
 class TargetRef(NamedTuple):
@@ -35,3 +38,11 @@ class TechniqueSpec(StrictModel):
     def targets(self) -> list[TargetRef]:
         """Every goal and waypoint, in the order the arm reaches them."""
         return []
+
+    def plan(self, job: SegmentJob) -> PlannedSegment:
+        """Plan the segment (the compiler calls this; heavy imports go inside).
+
+        Raises:
+            SegmentFailed: the segment cannot be planned.
+        """
+        raise NotImplementedError

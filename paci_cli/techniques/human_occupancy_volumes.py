@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import Field
 
 from paci_cli.spec.targets import Target
 from paci_cli.techniques._motion import PlannedMotionSpec
 from paci_cli.techniques.base import TargetRef
+
+if TYPE_CHECKING:
+    from paci_cli.compile.job import PlannedSegment, SegmentJob
 
 
 class Spec(PlannedMotionSpec):
@@ -26,3 +29,14 @@ class Spec(PlannedMotionSpec):
     def targets(self) -> list[TargetRef]:
         """The goal."""
         return [TargetRef(("goal",), self.goal)]
+
+    def plan(self, job: SegmentJob) -> PlannedSegment:
+        """Not available yet: the candidate paths and their expected times (issue 5)."""
+        from paci_cli.compile.job import SegmentFailed
+
+        raise SegmentFailed(
+            "unsupported",
+            "this paci validates human_occupancy_volumes segments but cannot plan them yet",
+            (),
+            "use technique user_defined for this segment until occupancy planning lands",
+        )

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import Field
 
-from paci_cli.spec.targets import Target
+from paci_cli.spec.targets import JointTarget, Target
 from paci_cli.techniques._motion import MotionSpec
 from paci_cli.techniques.base import TargetRef
+
+if TYPE_CHECKING:
+    from paci_cli.compile.job import PlannedSegment, SegmentJob
 
 
 class Spec(MotionSpec):
@@ -22,3 +25,33 @@ class Spec(MotionSpec):
     def targets(self) -> list[TargetRef]:
         """The waypoints, in order."""
         return [TargetRef(("waypoints", i), w) for i, w in enumerate(self.waypoints)]
+
+    def plan(self, job: SegmentJob) -> PlannedSegment:
+        """Each leg a straight tool line or a straight joint motion; then one retiming."""
+        import numpy as np
+
+        from paci_cli.compile.job import SegmentFailed
+        from paci_cli.compile.motion import finish, line_path
+        from paci_cli.kin.planning import motion_free
+
+        current = job.start
+        pieces = [current[None, :]]
+        for ref, q in zip(self.targets(), job.targets, strict=True):
+            cartesian = self.interpolation == "cartesian" or (
+                self.interpolation == "auto" and not isinstance(ref.target, JointTarget)
+            )
+            if cartesian:
+                leg = line_path(job, current, q, ref.path)
+            else:
+                free = motion_free(lambda x: not job.world.in_collision(x), current, q, 0.02)
+                if not free:
+                    raise SegmentFailed(
+                        "line-collision",
+                        "the straight joint motion to this waypoint collides",
+                        ref.path,
+                        "add a waypoint around the obstacle, or use technique user_defined",
+                    )
+                leg = np.array([current, q])
+            pieces.append(leg[1:])
+            current = leg[-1]
+        return finish(job, np.concatenate(pieces), ("waypoints",))

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 from pydantic import Field, model_validator
 from pydantic_core import PydanticCustomError
 
 from paci_cli.techniques.base import TechniqueSpec
+
+if TYPE_CHECKING:
+    from paci_cli.compile.job import PlannedSegment, SegmentJob
 
 
 class Spec(TechniqueSpec):
@@ -30,3 +33,21 @@ class Spec(TechniqueSpec):
                 "missing-field", "{action} needs a width [m]", {"action": self.action}
             )
         return self
+
+    def plan(self, job: SegmentJob) -> PlannedSegment:
+        """The arm holds still; open/close lasts |width change| / finger speed."""
+        from paci_cli.compile.job import PlannedSegment, SegmentFailed
+        from paci_cli.kin.retime import hold
+        from paci_cli.plan.model import ToolRef
+
+        step = job.retime.step
+        if self.action == "wait":
+            tool = ToolRef(action="wait", message=self.message)
+            return PlannedSegment(hold(job.start, 0.0, step), job.stats, tool, job.gripper_width)
+        gripper = job.robot.gripper
+        if gripper is None or self.width is None:
+            raise SegmentFailed("no-gripper", f"no gripper to {self.action}", ("action",))
+        before = job.gripper_width if job.gripper_width is not None else gripper.max_width
+        duration = abs(self.width - before) / gripper.speed
+        tool = ToolRef(action=self.action, width_before=before, width_after=self.width)
+        return PlannedSegment(hold(job.start, duration, step), job.stats, tool, self.width)

@@ -1,0 +1,1 @@
+"""The offline module: Task → Plan (plan every segment, connect, time-parameterise)."""

@@ -1,0 +1,261 @@
+"""Joint-space path planning: a straight-line check, then an OMPL geometric planner, shortening.
+
+OMPL (ompl 2.x, nanobind) is imported here only. Every OMPL object lives inside
+:func:`plan_joint_path` and the path is copied to numpy before it returns, so nothing OMPL
+outlives the call (no "nanobind: leaked" reports at exit).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from paci_cli.kin.robot import FloatArray
+
+StateCheck = Callable[[FloatArray], bool]
+"""True when a configuration is free (not in collision)."""
+
+
+@dataclass(frozen=True, slots=True)
+class PlannerOptions:
+    """Tunables of :func:`plan_joint_path`.
+
+    Attributes:
+        planner: name of an ``ompl.geometric`` planner.
+        time_limit: planning budget [s].
+        resolution: joint-space step of collision checks along a motion [rad].
+        planner_range: longest tree edge for planners that take one [rad].
+        seed: OMPL random seed (> 0); the same seed gives the same path.
+        densify_step: largest joint step of the returned path [rad].
+        shortcut_tries: random shortcuts tried between points along the path (after the
+            vertex string pulling); 0 keeps the string-pulled path.
+    """
+
+    planner: str = "RRTConnect"
+    time_limit: float = 1.0
+    resolution: float = 0.02
+    planner_range: float = 0.5
+    seed: int = 1
+    densify_step: float = 0.05
+    shortcut_tries: int = 100
+
+    def __post_init__(self) -> None:
+        if self.time_limit <= 0 or self.resolution <= 0 or self.densify_step <= 0:
+            raise ValueError("time_limit, resolution and densify_step must be > 0")
+        if self.seed <= 0:
+            raise ValueError("OMPL seeds must be > 0")
+
+
+class PathResult(NamedTuple):
+    """A collision-free joint path and how it was found.
+
+    Attributes:
+        path: waypoints, shape (n, dof) [rad], densified to ``densify_step``.
+        straight_line: True when the direct motion was free (no planner ran).
+        planner: the planner used, or ``None``.
+        validity_checks: configurations checked in this call.
+        planning_s: time in the planner [s]; shortening_s: time shortening [s].
+        length: joint-space length of the path [rad]; straight_length: of the direct motion.
+    """
+
+    path: FloatArray
+    straight_line: bool
+    planner: str | None
+    validity_checks: int
+    planning_s: float
+    shortening_s: float
+    length: float
+    straight_length: float
+
+
+class NoPathFound(Exception):
+    """The planner found no path within its budget."""
+
+    def __init__(self, planner: str, time_limit: float, validity_checks: int) -> None:
+        super().__init__(
+            f"{planner} found no collision-free path in {time_limit:g} s "
+            f"({validity_checks} configurations checked)"
+        )
+        self.planner = planner
+        self.time_limit = time_limit
+        self.validity_checks = validity_checks
+
+
+class _Counter:
+    def __init__(self, free: StateCheck) -> None:
+        self.free = free
+        self.calls = 0
+
+    def __call__(self, q: FloatArray) -> bool:
+        self.calls += 1
+        return self.free(q)
+
+
+def path_length(path: FloatArray) -> float:
+    """Joint-space length of a polyline [rad]."""
+    return float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))) if len(path) > 1 else 0.0
+
+
+def motion_free(check: StateCheck, a: FloatArray, b: FloatArray, resolution: float) -> bool:
+    """True when every configuration on the segment a→b, ``resolution`` apart, is free."""
+    steps = max(1, math.ceil(float(np.max(np.abs(b - a))) / resolution))
+    return all(check(a + (b - a) * (k / steps)) for k in range(1, steps + 1))
+
+
+def densify(path: FloatArray, step: float) -> FloatArray:
+    """Insert points so that no joint moves more than ``step`` [rad] between neighbours."""
+    out = [path[0]]
+    for a, b in itertools.pairwise(path):
+        n = max(1, math.ceil(float(np.max(np.abs(b - a))) / step))
+        out.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
+    return np.array(out)
+
+
+def shortcut(path: FloatArray, check: StateCheck, resolution: float) -> FloatArray:
+    """Greedy string pulling: from each kept vertex, jump to the farthest one in free sight."""
+    if len(path) <= 2:
+        return path
+    kept = [0]
+    i = 0
+    while i < len(path) - 1:
+        j = len(path) - 1
+        while j > i + 1 and not motion_free(check, path[i], path[j], resolution):
+            j -= 1
+        kept.append(j)
+        i = j
+    return path[kept]
+
+
+def random_shortcuts(
+    path: FloatArray, check: StateCheck, resolution: float, step: float, tries: int, seed: int
+) -> FloatArray:
+    """Shorten by joining random pairs of points along the (densified) path when in free sight.
+
+    Unlike string pulling over the planner's vertices, this also cuts corners between points
+    inside edges. Deterministic for a seed. Ends with a final string pulling.
+    """
+    rng = np.random.default_rng(seed)
+    path = densify(path, step)
+    for _ in range(tries):
+        if len(path) < 3:
+            break
+        i, j = sorted(int(k) for k in rng.choice(len(path), 2, replace=False))
+        if j - i < 2:
+            continue
+        if motion_free(check, path[i], path[j], resolution):
+            path = densify(np.concatenate([path[: i + 1], path[j:]]), step)
+    return shortcut(path, check, resolution)
+
+
+def _ompl_plan(
+    check: StateCheck,
+    start: FloatArray,
+    goal: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    options: PlannerOptions,
+) -> FloatArray | None:
+    import ompl.base as ob
+    import ompl.geometric as og
+    import ompl.util as ou
+
+    dof = len(start)
+    ou.setLogLevel(ou.LOG_NONE)  # reseeding after the first plan logs a spurious error
+    ou.RNG.setSeed(options.seed)
+    ou.setLogLevel(ou.LOG_WARN)
+    space = ob.RealVectorStateSpace(dof)
+    bounds = ob.RealVectorBounds(dof)
+    for i in range(dof):
+        bounds.setLow(i, float(lower[i]))
+        bounds.setHigh(i, float(upper[i]))
+    space.setBounds(bounds)
+    setup = og.SimpleSetup(space)
+    buffer = np.empty(dof)
+
+    def valid(state: object) -> bool:
+        for i in range(dof):
+            buffer[i] = state[i]  # type: ignore[index]
+        return check(buffer)
+
+    setup.setStateValidityChecker(valid)
+    info = setup.getSpaceInformation()
+    info.setStateValidityCheckingResolution(options.resolution / space.getMaximumExtent())
+    planner = getattr(og, options.planner)(info)
+    if hasattr(planner, "setRange"):
+        planner.setRange(options.planner_range)
+    setup.setPlanner(planner)
+    a = space.allocState()
+    b = space.allocState()
+    for i in range(dof):
+        a[i] = float(start[i])
+        b[i] = float(goal[i])
+    setup.setStartAndGoalStates(a, b)
+    setup.solve(ob.timedPlannerTerminationCondition(options.time_limit))
+    if not setup.haveExactSolutionPath():
+        return None
+    solution = setup.getSolutionPath()
+    out = np.array(
+        [[solution.getState(k)[i] for i in range(dof)] for k in range(solution.getStateCount())]
+    )
+    del solution, setup, planner, info, space
+    return out
+
+
+def plan_joint_path(
+    free: StateCheck,
+    start: FloatArray,
+    goal: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    options: PlannerOptions | None = None,
+) -> PathResult:
+    """Find a collision-free joint path from ``start`` to ``goal`` (both must be free).
+
+    The direct motion is tried first; otherwise the chosen OMPL planner runs within its time
+    budget and the path is shortened (string pulling over its vertices, then seeded random
+    shortcuts between points along it). The result is densified.
+
+    Raises:
+        NoPathFound: the planner found nothing within its budget.
+    """
+    options = options or PlannerOptions()
+    check = _Counter(free)
+    straight = float(np.linalg.norm(goal - start))
+    if motion_free(check, start, goal, options.resolution):
+        path = densify(np.array([start, goal]), options.densify_step)
+        return PathResult(path, True, None, check.calls, 0.0, 0.0, straight, straight)
+    began = time.perf_counter()
+    raw = _ompl_plan(check, start, goal, lower, upper, options)
+    planning = time.perf_counter() - began
+    if raw is None:
+        raise NoPathFound(options.planner, options.time_limit, check.calls)
+    raw[0], raw[-1] = start, goal
+    began = time.perf_counter()
+    short = shortcut(raw, check, options.resolution)
+    if options.shortcut_tries > 0:
+        short = random_shortcuts(
+            short,
+            check,
+            options.resolution,
+            options.densify_step,
+            options.shortcut_tries,
+            options.seed,
+        )
+    shortening = time.perf_counter() - began
+    path = densify(short, options.densify_step)
+    return PathResult(
+        path,
+        False,
+        options.planner,
+        check.calls,
+        planning,
+        shortening,
+        path_length(short),
+        straight,
+    )

@@ -1,0 +1,194 @@
+"""Time parameterisation with toppra, within joint velocity and acceleration limits.
+
+The path (a densified joint polyline) becomes a cubic spline in the joint-space arc length; TOPP-RA
+finds the fastest profile along it that keeps |qd| <= v_max and |qdd| <= a_max, starting and ending
+at rest. ``ParametrizeConstAccel`` is used because the default ``ParametrizeSpline`` overshoots the
+acceleration limit by 16-19 % between gridpoints (PITFALLS.md). toppra is imported here only.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from paci_cli.kin.robot import FloatArray
+
+
+class SampledTrajectory(NamedTuple):
+    """A trajectory sampled at a fixed step; the last sample is at rest on the goal.
+
+    Attributes:
+        t: times [s], shape (n,), ``t[k] = k * step``.
+        q: positions [rad], shape (n, dof); qd [rad/s]; qdd [rad/s^2].
+    """
+
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+
+    @property
+    def duration(self) -> float:
+        """Time of the last sample [s]."""
+        return float(self.t[-1])
+
+
+@dataclass(frozen=True, slots=True)
+class RetimeOptions:
+    """Tunables of :func:`retime_path`.
+
+    Attributes:
+        step: sample step of the output [s].
+        gridpoints_per_rad: TOPP-RA gridpoints per radian of path length.
+        min_gridpoints: lower bound on the number of gridpoints.
+        max_gridpoints: upper bound on the number of gridpoints.
+        check_rate: rate of the dense limit check of the profile [Hz].
+        margin: relative slack kept below the limits after the check [-].
+    """
+
+    step: float = 0.01
+    gridpoints_per_rad: float = 100.0
+    min_gridpoints: int = 40
+    max_gridpoints: int = 400
+    check_rate: float = 500.0
+    margin: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if self.step <= 0 or self.gridpoints_per_rad <= 0 or self.min_gridpoints < 2:
+            raise ValueError("step and gridpoints_per_rad must be > 0, min_gridpoints >= 2")
+
+
+class RetimeFailed(Exception):
+    """TOPP-RA found no feasible parameterisation (it returned None)."""
+
+
+def hold(q: FloatArray, duration: float, step: float) -> SampledTrajectory:
+    """A trajectory that stays at ``q`` for ``duration`` [s] (at least one sample)."""
+    n = max(1, math.ceil(duration / step - 1e-9) + 1)
+    t: FloatArray = np.arange(n, dtype=np.float64) * step
+    qs = np.repeat(q[None, :], n, axis=0)
+    zeros = np.zeros_like(qs)
+    return SampledTrajectory(t, qs, zeros, zeros.copy())
+
+
+@functools.lru_cache(maxsize=32)
+def _constraints_cached(v: bytes, a: bytes) -> tuple[object, object]:
+    import toppra.constraint as constraint
+
+    vel = np.frombuffer(v)
+    acc = np.frombuffer(a)
+    return (
+        constraint.JointVelocityConstraint(np.stack([-vel, vel], axis=1)),
+        constraint.JointAccelerationConstraint(np.stack([-acc, acc], axis=1)),
+    )
+
+
+def _constraints(velocity: FloatArray, acceleration: FloatArray) -> tuple[object, object]:
+    """Constraint objects, built once per limit vector (their constructors are slow)."""
+    return _constraints_cached(
+        np.ascontiguousarray(velocity, dtype=float).tobytes(),
+        np.ascontiguousarray(acceleration, dtype=float).tobytes(),
+    )
+
+
+class _ConstAccelProfile:
+    """Path position s(t) with constant path acceleration between gridpoints.
+
+    The same profile as toppra's ``ParametrizeConstAccel``, evaluated vectorised (toppra's
+    evaluates point by point in Python).
+    """
+
+    def __init__(self, gridpoints: FloatArray, sd: FloatArray) -> None:
+        ds = np.diff(gridpoints)
+        self.s = gridpoints
+        self.sd = sd
+        self.u = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
+        self.t = np.concatenate([[0.0], np.cumsum(2.0 * ds / (sd[:-1] + sd[1:]))])
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    def evaluate(
+        self, spline: object, times: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        i = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.u) - 1)
+        tau = times - self.t[i]
+        s = np.minimum(self.s[i] + self.sd[i] * tau + 0.5 * self.u[i] * tau * tau, self.s[-1])
+        v = np.maximum(self.sd[i] + self.u[i] * tau, 0.0)
+        u = self.u[i]
+        q: FloatArray = np.asarray(spline(s), dtype=np.float64)  # type: ignore[operator]
+        q_s: FloatArray = np.asarray(spline(s, 1), dtype=np.float64)  # type: ignore[operator]
+        q_ss: FloatArray = np.asarray(spline(s, 2), dtype=np.float64)  # type: ignore[operator]
+        return q, q_s * v[:, None], q_ss * (v * v)[:, None] + q_s * u[:, None]
+
+
+def retime_path(
+    path: FloatArray,
+    velocity_limits: FloatArray,
+    acceleration_limits: FloatArray,
+    options: RetimeOptions | None = None,
+) -> SampledTrajectory:
+    """Time-parameterise a joint path within the limits and sample it at ``options.step``.
+
+    Args:
+        path: waypoints (n, dof) [rad], already densified.
+        velocity_limits: per joint [rad/s] (scaling already applied).
+        acceleration_limits: per joint [rad/s^2] (scaling already applied).
+        options: tunables.
+
+    Raises:
+        RetimeFailed: TOPP-RA failed.
+    """
+    import toppra
+    import toppra.algorithm as algo
+
+    options = options or RetimeOptions()
+    steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    keep = np.concatenate([[True], steps > 1e-9])
+    path = path[keep]
+    if len(path) < 2:
+        return hold(path[0], 0.0, options.step)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    spline = toppra.SplineInterpolator(s, path)
+    count = int(
+        np.clip(s[-1] * options.gridpoints_per_rad, options.min_gridpoints, options.max_gridpoints)
+    )
+    gridpoints = np.linspace(0.0, s[-1], count)
+    gridpoints[-1] = spline.path_interval[1]
+    instance = algo.TOPPRA(
+        list(_constraints(velocity_limits, acceleration_limits)),
+        spline,
+        gridpoints=gridpoints,
+        solver_wrapper="seidel",
+    )
+    _, sd, _ = instance.compute_parameterization(0.0, 0.0)
+    if sd is None or np.any(np.isnan(sd)):
+        raise RetimeFailed("TOPP-RA found no feasible time parameterisation")
+    profile = _ConstAccelProfile(gridpoints, np.maximum(sd, 0.0))
+    raw_duration = profile.duration
+    # TOPP-RA enforces the limits at the gridpoints only; between them the spline's curvature
+    # can push the acceleration a few percent over. Measure densely and slow the whole profile
+    # down uniformly by k: velocities scale by 1/k, accelerations by 1/k^2.
+    dense = np.linspace(0.0, raw_duration, max(2, int(raw_duration * options.check_rate)))
+    _, qd_dense, qdd_dense = profile.evaluate(spline, dense)
+    ratio_v = float(np.max(np.abs(qd_dense) / velocity_limits))
+    ratio_a = float(np.max(np.abs(qdd_dense) / acceleration_limits))
+    k = max(1.0, ratio_v, math.sqrt(ratio_a)) * (1.0 + options.margin)
+    duration = raw_duration * k
+    n = math.ceil(duration / options.step - 1e-9) + 1
+    t: FloatArray = np.arange(n, dtype=np.float64) * options.step
+    q, qd, qdd = profile.evaluate(spline, np.minimum(t, duration) / k)
+    qd /= k
+    qdd /= k * k
+    after = t >= duration
+    q[after] = path[-1]
+    qd[after] = 0.0
+    qdd[after] = 0.0
+    q[0] = path[0]
+    qd[0] = 0.0
+    return SampledTrajectory(t, q, qd, qdd)

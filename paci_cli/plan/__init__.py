@@ -1,0 +1,1 @@
+"""The compiled plan: its model, and reading and writing plan files."""

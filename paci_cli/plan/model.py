@@ -1,0 +1,164 @@
+"""The compiled plan (docs/plan-format.md): what ``paci compile`` writes and ``paci run`` reads."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+PLAN_FORMAT = "paci-plan"
+PLAN_VERSION = 1
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+class SourceRef(_Model):
+    """Where a segment was written in the task files (``file:line:col``)."""
+
+    file: str
+    line: int
+    col: int
+
+
+class TaskRef(_Model):
+    """The task the plan was compiled from."""
+
+    name: str
+    path: str
+    sha256: str
+    """sha256 of the task file and of every file it extends, in order."""
+    files: list[str]
+
+
+class JointLimits(_Model):
+    """Joint limits of the robot, unscaled [rad, rad/s, rad/s^2]."""
+
+    lower: list[float]
+    upper: list[float]
+    velocity: list[float]
+    acceleration: list[float]
+
+
+class GripperRef(_Model):
+    """The gripper: opening range [m], finger speed [m/s], width at the start of the task [m]."""
+
+    min_width: float
+    max_width: float
+    speed: float
+    initial_width: float
+
+
+class RobotRef(_Model):
+    """The robot the plan is for; ``run`` refuses a plan whose robot does not match."""
+
+    name: str
+    sha256: str
+    joint_names: list[str]
+    tool_frame: str
+    limits: JointLimits
+    velocity_scale: float
+    acceleration_scale: float
+    home: list[float]
+    gripper: GripperRef | None
+
+
+class ObstacleRef(_Model):
+    """A static obstacle of the resolved scene (base frame; quaternion x, y, z, w)."""
+
+    name: str
+    kind: Literal["box", "cylinder", "sphere", "capsule"]
+    dims: list[float]
+    translation: list[float]
+    quaternion: list[float]
+
+
+class CostRef(_Model):
+    """Coefficients of one controller's cost: base [-], dist [m], delay [1/s]."""
+
+    base: float
+    dist: float
+    delay: float
+
+
+class BehaviorRef(_Model):
+    """A segment's resolved behaviour: controllers, full cost table and distances [m]."""
+
+    kind: str
+    controllers: list[str]
+    costs: dict[str, CostRef]
+    reaction_distance: float
+    inflation_radius: float
+    emergency_distance: float
+    alert_distance: float
+
+
+class TrajectoryRef(_Model):
+    """Samples at a fixed step; the first and last at rest."""
+
+    step: float
+    t: list[float]
+    q: list[list[float]]
+    qd: list[list[float]]
+    qdd: list[list[float]]
+
+
+class ToolRef(_Model):
+    """A tool action: the gripper width before and after [m], or a wait."""
+
+    action: Literal["open", "close", "wait"]
+    width_before: float | None = None
+    width_after: float | None = None
+    message: str | None = None
+
+
+class StatsRef(_Model):
+    """How a segment was planned.
+
+    Times in seconds; lengths in rad (joint space). ``straight_line``: the direct motion was
+    free and no planner ran.
+    """
+
+    planner: str | None = None
+    straight_line: bool = False
+    validity_checks: int = 0
+    ik_s: float = 0.0
+    planning_s: float = 0.0
+    shortening_s: float = 0.0
+    retiming_s: float = 0.0
+    path_length: float = 0.0
+    straight_length: float = 0.0
+
+
+class SegmentRef(_Model):
+    """One segment of the plan, in execution order."""
+
+    index: int
+    id: str
+    kind: Literal["motion", "tool", "connection"]
+    technique: str
+    source: SourceRef
+    behavior: BehaviorRef
+    trajectory: TrajectoryRef
+    tool: ToolRef | None = None
+    nominal_duration: float
+    """[s]; 0 for a wait, which ends on the operator's confirmation."""
+    stats: StatsRef = Field(default_factory=StatsRef)
+
+
+class Plan(_Model):
+    """A compiled plan file."""
+
+    format: Literal["paci-plan"]
+    version: int
+    paci_version: str
+    seed: int
+    task: TaskRef
+    robot: RobotRef
+    scene: list[ObstacleRef]
+    segments: list[SegmentRef]
+    timings: dict[str, float]
+    """Compile time per stage [s]: load, resolve, ik, planning, shortening, retiming, total."""
+    content_sha256: str = ""
+    """sha256 of the plan without this field; a reader refuses a plan that does not match."""
