@@ -22,6 +22,16 @@ def edo():
     return load_robot(builtin_description("edo"))
 
 
+@pytest.fixture(scope="session")
+def edo_numeric():
+    """The e.DO without its closed-form IK: exercises the numerical solver any URDF gets."""
+    from paci_cli.kin.robot import load_robot
+    from paci_cli.robots import builtin_description
+
+    description = builtin_description("edo").model_copy(update={"analytic_ik": None})
+    return load_robot(description)
+
+
 def write(tmp_path: Path, name: str, text: str) -> Path:
     path = tmp_path / name
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -99,10 +99,23 @@ def _descend(
     return q, err_p, err_r
 
 
+def _analytic(robot: RobotModel) -> Any:
+    solver = getattr(robot, "_analytic_ik", None)
+    if solver is None and robot.description.analytic_ik == "edo":
+        from paci_cli.kin.ik_edo import EdoIk
+
+        solver = EdoIk(robot)
+        robot._analytic_ik = solver  # type: ignore[attr-defined]
+    return solver
+
+
 def solve_ik(
     robot: RobotModel, target: Any, q_ref: FloatArray, options: IkOptions | None = None
 ) -> list[IkSolution]:
     """Find configurations whose tool frame reaches ``target``.
+
+    Robots with a closed-form solver (the e.DO) get every exact solution; others run the
+    numerical solver from ``q_ref`` and seeded random starts.
 
     Args:
         robot: the robot.
@@ -117,6 +130,14 @@ def solve_ik(
         IkFailed: no seed converged.
     """
     options = options or IkOptions()
+    analytic = _analytic(robot)
+    if analytic is not None:
+        exact = analytic.solve(target)
+        if exact:
+            return sorted(
+                (IkSolution(q, 0.0, 0.0, float(np.linalg.norm(q - q_ref))) for q in exact),
+                key=lambda s: s.distance,
+            )
     rng = np.random.default_rng(options.seed)
     data = robot.model.createData()
     seeds = [np.clip(np.asarray(q_ref, dtype=float), robot.lower, robot.upper)]

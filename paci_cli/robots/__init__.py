@@ -38,6 +38,8 @@ class RobotDescription(BaseModel):
         velocity_limits: overrides the URDF's joint velocity limits [rad/s] when given.
         acceleration_limits: joint acceleration limits [rad/s^2].
         gripper: the gripper, or ``None`` for a robot without one.
+        analytic_ik: name of a closed-form IK solver for this robot (``edo``), or ``None``
+            for the numerical one.
         base_dir: folder that relative paths resolve from.
     """
 
@@ -51,6 +53,7 @@ class RobotDescription(BaseModel):
     velocity_limits: list[float] | None = None
     acceleration_limits: list[float]
     gripper: GripperDescription | None = None
+    analytic_ik: str | None = None
     base_dir: str = "."
 
     def path(self, name: str) -> Path:

@@ -1,0 +1,110 @@
+"""Closed-form inverse kinematics of the e.DO (DH of robot.edo: spherical wrist, no offsets).
+
+With theta_i = q_i + bias_i, the wrist centre is p_w = (X cos t1, X sin t1, d1 - Y) where
+X = a2 cos t2 - d4 sin(t2 + t3) and Y = a2 sin t2 + d4 cos(t2 + t3): a planar two-link arm
+(a2, d4) in the plane of joint 1. The wrist then satisfies R36 = Rz(t4) Ry(-t5) Rz(t6), a ZYZ
+Euler triple. Shoulder (2) × elbow (2) × wrist (2) gives up to eight solutions; each is checked
+by forward kinematics before it is returned.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from paci_cli.kin.robot import FloatArray, RobotModel
+from paci_cli.robots.edo.model import DH
+
+D1 = DH[0][1]
+A2 = DH[1][0]
+D4 = DH[3][1]
+D6 = DH[5][1]
+BIAS = np.array([row[3] for row in DH])
+
+
+def _rz(t: float) -> FloatArray:
+    c, s = math.cos(t), math.sin(t)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _rx(t: float) -> FloatArray:
+    c, s = math.cos(t), math.sin(t)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+_RX_M90 = _rx(-math.pi / 2)
+
+
+def _wrap(angle: float) -> float:
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
+def flange_solutions(rotation: FloatArray, position: FloatArray) -> list[FloatArray]:
+    """Every joint vector [rad] (limits not applied) placing the flange at the given pose."""
+    wrist = position - D6 * rotation[:, 2]
+    x, y, z = wrist
+    r = math.hypot(x, y)
+    out: list[FloatArray] = []
+    for shoulder in (1.0, -1.0):
+        t1 = math.atan2(y, x) if shoulder > 0 else math.atan2(-y, -x)
+        big_x = shoulder * r
+        big_y = D1 - z
+        cos_b = (big_x**2 + big_y**2 - A2**2 - D4**2) / (2 * A2 * D4)
+        if abs(cos_b) > 1.0 + 1e-12:
+            continue
+        cos_b = max(-1.0, min(1.0, cos_b))
+        for elbow in (1.0, -1.0):
+            beta = elbow * math.acos(cos_b)
+            t2 = math.atan2(big_y, big_x) - math.atan2(
+                D4 * math.sin(beta), A2 + D4 * math.cos(beta)
+            )
+            t3 = beta - math.pi / 2
+            r03 = _rz(t1) @ _RX_M90 @ _rz(t2) @ _rz(t3) @ _RX_M90
+            r36 = r03.T @ rotation
+            sin_b = math.hypot(r36[0, 2], r36[1, 2])
+            for wrist_sign in (1.0, -1.0):
+                sb = wrist_sign * sin_b
+                b = math.atan2(sb, r36[2, 2])
+                if abs(sb) < 1e-9:  # wrist singularity: only t4 + t6 (or t4 - t6) is defined
+                    t4 = 0.0
+                    if r36[2, 2] > 0:
+                        t6 = math.atan2(r36[1, 0], r36[0, 0])
+                    else:
+                        t6 = math.atan2(r36[1, 0], -r36[0, 0])
+                else:
+                    t4 = math.atan2(r36[1, 2] / sb, r36[0, 2] / sb)
+                    t6 = math.atan2(r36[2, 1] / sb, -r36[2, 0] / sb)
+                theta = np.array([t1, t2, t3, t4, -b, t6])
+                out.append(np.array([_wrap(v) for v in theta - BIAS]))
+    return out
+
+
+class EdoIk:
+    """Closed-form IK of the e.DO tool frame, verified by FK, within the joint limits."""
+
+    def __init__(self, robot: RobotModel) -> None:
+        self.robot = robot
+        zero = np.zeros(robot.nq)
+        flange = robot.frame_pose(zero, "flange")
+        self.tool_in_flange = flange.actInv(robot.tool_pose(zero))
+        self.data = robot.model.createData()
+
+    def solve(self, target: Any, tolerance: float = 1e-6) -> list[FloatArray]:
+        """Joint vectors within the limits whose tool frame reaches ``target`` (pin.SE3)."""
+        import pinocchio as pin
+
+        flange = target * self.tool_in_flange.inverse()
+        robot = self.robot
+        found: list[FloatArray] = []
+        for q in flange_solutions(np.asarray(flange.rotation), np.asarray(flange.translation)):
+            if not robot.within_limits(q):
+                continue
+            pin.framesForwardKinematics(robot.model, self.data, q)
+            error = pin.log6(self.data.oMf[robot.tool_frame_id].actInv(target)).vector
+            if float(np.linalg.norm(error)) < tolerance and all(
+                np.linalg.norm(q - other) > 1e-6 for other in found
+            ):
+                found.append(q)
+        return found
