@@ -251,3 +251,35 @@ def test_occupancy_volume_segments_are_refused_clearly():
         compile_loaded(loaded)
     (diag,) = err.value.diagnostics
     assert diag.code == "unsupported"
+
+
+ACROSS_THE_AXIS = """version: 1
+name: t
+units: {angles: deg}
+scene:
+  locations:
+    P: {xyz: [0.30, -0.05, 0.30], rpy: [0, 180, 0]}
+    Q: {xyz: [-0.30, 0.05, 0.30], rpy: [0, 180, 0]}
+segments:
+  - id: to-p
+    plan: {technique: user_defined, goal: {location: P}}
+    behavior: limited_time_stop
+  - id: across-the-axis
+    plan: {technique: relevant_trajectory, waypoints: [{location: Q}]}
+    behavior: robot_trajectory_restrictive
+"""
+
+
+def test_a_tool_line_through_the_unreachable_core_is_refused(tmp_path):
+    path = write(tmp_path, "t.yaml", ACROSS_THE_AXIS)
+    with pytest.raises(PlanningError) as err:
+        compile_loaded(load_task(path, "t.yaml"))
+    (diag,) = err.value.diagnostics
+    assert (diag.code, diag.line) == ("line-unreachable", 13)
+    assert "segment 'across-the-axis'" in diag.message
+    # the same waypoint in joint interpolation is planned
+    joint = ACROSS_THE_AXIS.replace(
+        "waypoints: [{location: Q}]}", "waypoints: [{location: Q}], interpolation: joint}"
+    )
+    plan = compile_loaded(load_task(write(tmp_path, "j.yaml", joint)))
+    assert len(plan.segments) == 2
