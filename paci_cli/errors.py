@@ -53,6 +53,12 @@ CODES: dict[str, str] = {
     "line-collision": "a straight tool line collides",
     "retime": "no time parameterisation within the limits was found",
     "unsupported": "a feature this version of paci validates but cannot carry out yet",
+    "trace-header": "a trace file without the expected header line",
+    "trace-row": "a trace row with the wrong number of fields, or geometry and event mixed",
+    "trace-value": "a trace value that is not a finite number, or a radius <= 0",
+    "trace-order": "trace times that go back",
+    "trace-event": "an unknown trace event",
+    "run-option": "a run option that does not fit the plan (segment, behaviour, rate)",
 }
 
 

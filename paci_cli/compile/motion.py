@@ -8,26 +8,53 @@ import numpy as np
 
 from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
 from paci_cli.kin.cartesian import LineFailed, follow_line
-from paci_cli.kin.planning import NoPathFound, PlannerOptions, densify, path_length, plan_joint_path
+from paci_cli.kin.collision import CollisionWorld
+from paci_cli.kin.planning import (
+    NoPathFound,
+    PlannerOptions,
+    StateCheck,
+    densify,
+    path_length,
+    plan_joint_path,
+)
 from paci_cli.kin.retime import RetimeFailed, retime_path
 from paci_cli.kin.robot import FloatArray
 
 Loc = tuple[str | int, ...]
 
 
+PLANNING_MARGIN = 0.01
+"""Clearance [m] planned motions keep from obstacles: collision checks are discrete (every
+0.02 rad), and between two checks a link may move several millimetres."""
+
+ENDPOINT_RELIEF = 0.15
+"""Joint-space radius [rad] around a start or goal that is itself closer than the margin to an
+obstacle, inside which only true contact counts (so a grasp pose near the table is usable)."""
+
+
+def padded_check(world: CollisionWorld, start: FloatArray, goal: FloatArray) -> StateCheck:
+    """Validity with :data:`PLANNING_MARGIN` clearance, relieved near tight endpoints."""
+    padded = world.with_margin(PLANNING_MARGIN)
+    tight = [p for p in (start, goal) if padded.in_collision(p)]
+
+    def free(q: FloatArray) -> bool:
+        if not padded.in_collision(q):
+            return True
+        near = any(float(np.linalg.norm(q - p)) < ENDPOINT_RELIEF for p in tight)
+        return near and not world.in_collision(q)
+
+    return free
+
+
 def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) -> FloatArray:
-    """A collision-free joint path start → goal (straight if possible, else the planner)."""
-    world = job.world
+    """A collision-free joint path start → goal (straight if possible, else the planner).
+
+    Motions keep :data:`PLANNING_MARGIN` from obstacles (see :func:`padded_check`).
+    """
     options = PlannerOptions(planner=job.planner, time_limit=job.planning_time, seed=job.seed)
+    check = padded_check(job.world, start, goal)
     try:
-        result = plan_joint_path(
-            lambda q: not world.in_collision(q),
-            start,
-            goal,
-            job.robot.lower,
-            job.robot.upper,
-            options,
-        )
+        result = plan_joint_path(check, start, goal, job.robot.lower, job.robot.upper, options)
     except NoPathFound as exc:
         raise SegmentFailed(
             "no-path",
@@ -69,14 +96,44 @@ def line_path(job: SegmentJob, start: FloatArray, goal_q: FloatArray, loc: Loc) 
     return path
 
 
-def finish(job: SegmentJob, path: FloatArray, loc: Loc) -> PlannedSegment:
-    """Densify, time-parameterise within the limits and sample the whole path."""
+def _first_collision(job: SegmentJob, q: FloatArray, every: int = 3) -> int | None:
+    for k in [*range(0, len(q), every), len(q) - 1]:
+        if job.world.in_collision(q[k]):
+            return int(k)
+    return None
+
+
+def finish(job: SegmentJob, path: FloatArray, loc: Loc, verify: bool = True) -> PlannedSegment:
+    """Densify, time-parameterise within the limits and sample the whole path.
+
+    With ``verify`` (for any path that is not one straight joint motion) the sampled
+    trajectory is checked against the scene: the spline through the path's points may cut a
+    corner. A hit is retried once on a path densified five times finer.
+    """
     began = time.perf_counter()
-    path = densify(path, 0.05)
-    try:
-        trajectory = retime_path(path, job.velocity_limits, job.acceleration_limits, job.retime)
-    except RetimeFailed as exc:
-        raise SegmentFailed("retime", str(exc), loc) from None
+    straight_joint_line = len(path) == 2
+    for step in (0.05, 0.01):
+        dense = densify(path, step)
+        try:
+            trajectory = retime_path(
+                dense, job.velocity_limits, job.acceleration_limits, job.retime
+            )
+        except RetimeFailed as exc:
+            raise SegmentFailed("retime", str(exc), loc) from None
+        if straight_joint_line or not verify:
+            break
+        hit = _first_collision(job, trajectory.q)
+        if hit is None:
+            break
+    else:
+        contacts = ", ".join(str(c) for c in job.world.contacts(trajectory.q[hit]))
+        raise SegmentFailed(
+            "retime",
+            f"the time-parameterised path cuts a corner into an obstacle ({contacts})",
+            loc,
+            "add a waypoint, or give the planner more room",
+        )
+    path = dense
     straight = float(np.linalg.norm(path[-1] - path[0]))
     stats = job.stats.model_copy(
         update={

@@ -131,6 +131,13 @@ def _robot_ref(loaded: LoadedTask, robot: RobotModel, home: FloatArray) -> Robot
     )
 
 
+def _scales(job: SegmentJob) -> dict[str, float]:
+    return {
+        "velocity_scale": float(job.velocity_limits[0] / job.robot.velocity_limits[0]),
+        "acceleration_scale": float(job.acceleration_limits[0] / job.robot.acceleration_limits[0]),
+    }
+
+
 class _Compiler:
     def __init__(self, loaded: LoadedTask, robot: RobotModel, options: CompileOptions) -> None:
         self.loaded = loaded
@@ -233,6 +240,7 @@ def compile_loaded(
                         trajectory=_trajectory_ref(planned, options.step),
                         nominal_duration=planned.trajectory.duration,
                         stats=planned.stats,
+                        **_scales(job),
                     )
                 )
         job = compiler.job(index, segment, start, configs.targets, salt=0)
@@ -259,6 +267,7 @@ def compile_loaded(
                     tool=planned.tool,
                     nominal_duration=0.0 if wait else planned.trajectory.duration,
                     stats=planned.stats,
+                    **_scales(job),
                 )
             )
         if progress is not None:

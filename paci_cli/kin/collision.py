@@ -69,8 +69,17 @@ class CollisionWorld:
     (the robot is mounted on it).
     """
 
-    def __init__(self, robot: RobotModel, obstacles: Sequence[ObstacleShape]) -> None:
+    def __init__(
+        self, robot: RobotModel, obstacles: Sequence[ObstacleShape], margin: float = 0.0
+    ) -> None:
+        """Build the world.
+
+        With ``margin`` [m], robot shapes closer than it to an obstacle count as colliding
+        (self-collision stays exact).
+        """
         self.robot = robot
+        self.margin = margin
+        self.obstacles = list(obstacles)
         self.model = robot.model
         self.data = robot.model.createData()
         self.geometry = pin.GeometryModel()
@@ -94,6 +103,14 @@ class CollisionWorld:
             for k in range(robot_count, len(self.owner)):
                 self.geometry.addCollisionPair(pin.CollisionPair(i, k))
         self.geometry_data = self.geometry.createData()
+        if margin > 0:  # obstacles only: the robot's own shapes sit closer than that
+            requests = self.geometry_data.collisionRequests
+            for k in range(len(robot.self_pairs), len(requests)):
+                requests[k].security_margin = margin
+
+    def with_margin(self, margin: float) -> CollisionWorld:
+        """The same robot and obstacles, with another security margin [m]."""
+        return CollisionWorld(self.robot, self.obstacles, margin)
 
     def in_collision(self, q: FloatArray) -> bool:
         """True when configuration ``q`` [rad] collides (stops at the first contact)."""
@@ -135,16 +152,21 @@ class DistanceQuery:
     """Minimum distance between the robot's moving geometry and a set of capsules.
 
     The capsules live in a pinocchio GeometryModel beside the robot's shapes, paired only with
-    the moving robot shapes; each query moves and resizes them in place and lets
-    ``pin.computeDistances`` evaluate every pair in C++ (no Python loop over pairs).
+    the moving robot shapes; :meth:`set_capsules` moves and resizes them in place (once per
+    sensor sample) and :meth:`distance` lets ``pin.computeDistances`` evaluate every pair in
+    C++. An optional payload sphere at the tool frame (a carried part) can be switched on.
     """
 
-    def __init__(self, robot: RobotModel) -> None:
+    def __init__(self, robot: RobotModel, payload_radius: float = 0.0) -> None:
         self.robot = robot
         self.data = robot.model.createData()
         self.moving = [i for i, g in enumerate(robot.geometries) if g.joint != 0]
+        self.payload_radius = payload_radius
         self._slots = -1
+        self._count = 0
         self._shapes: list[coal.Capsule] = []
+        self._payload_pairs: list[int] = []
+        self.carrying = False
 
     def _allocate(self, count: int) -> None:
         robot = self.robot
@@ -153,25 +175,48 @@ class DistanceQuery:
             self.geometry.addGeometryObject(
                 pin.GeometryObject(obj.name, obj.parentJoint, obj.placement, obj.geometry)
             )
-        base = len(robot.geometries)
+        moving = list(self.moving)
+        if self.payload_radius > 0:
+            frame = robot.model.frames[robot.tool_frame_id]
+            payload = pin.GeometryObject(
+                "payload", frame.parentJoint, frame.placement, coal.Sphere(self.payload_radius)
+            )
+            moving.append(self.geometry.addGeometryObject(payload))
+        base = self.geometry.ngeoms
         self._shapes = []
+        self._payload_pairs = []
         for k in range(count):
             shape = coal.Capsule(0.01, 0.0)
             self._shapes.append(shape)
             self.geometry.addGeometryObject(
                 pin.GeometryObject(f"capsule:{k}", 0, pin.SE3.Identity(), shape)
             )
-            for i in self.moving:
+            for i in moving:
                 self.geometry.addCollisionPair(pin.CollisionPair(i, base + k))
+                if self.payload_radius > 0 and i == moving[-1]:
+                    self._payload_pairs.append(len(self.geometry.collisionPairs) - 1)
         self.geometry_data = self.geometry.createData()
         self._base = base
         self._slots = count
+        self.set_carrying(self.carrying)
 
-    def min_distance(self, q: FloatArray, capsules: CapsuleSet) -> float:
-        """Smallest signed distance [m] (negative: penetration); +inf with no capsules."""
+    def set_carrying(self, carrying: bool) -> None:
+        """Include (or not) the payload sphere in the distance."""
+        self.carrying = carrying
+        if self._slots < 0:
+            return
+        for k in self._payload_pairs:
+            if carrying:
+                self.geometry_data.activateCollisionPair(k)
+            else:
+                self.geometry_data.deactivateCollisionPair(k)
+
+    def set_capsules(self, capsules: CapsuleSet) -> None:
+        """Place the capsules the next :meth:`distance` calls measure against."""
         count = len(capsules.radii)
+        self._count = count
         if count == 0:
-            return float("inf")
+            return
         if count != self._slots:
             self._allocate(count)
         for k in range(count):
@@ -180,7 +225,41 @@ class DistanceQuery:
             shape.radius = float(capsules.radii[k])
             shape.halfLength = length / 2.0
             self.geometry.geometryObjects[self._base + k].placement = placement
+
+    def distance(self, q: FloatArray) -> float:
+        """Smallest signed distance [m] to the capsules set last; +inf with none."""
+        if self._count == 0:
+            return float("inf")
         best = pin.computeDistances(
             self.robot.model, self.data, self.geometry, self.geometry_data, q
         )
         return float(self.geometry_data.distanceResults[best].min_distance)
+
+    def min_distance(self, q: FloatArray, capsules: CapsuleSet) -> float:
+        """Smallest signed distance [m] (negative: penetration); +inf with no capsules."""
+        self.set_capsules(capsules)
+        return self.distance(q)
+
+
+def inflated_obstacles(capsules: CapsuleSet, inflation: float) -> list[ObstacleShape]:
+    """The capsules grown by ``inflation`` [m], as static obstacles (for replanning)."""
+    shapes = []
+    for k, (start, end, radius) in enumerate(
+        zip(capsules.starts, capsules.ends, capsules.radii, strict=True)
+    ):
+        placement, length = _capsule_placement(start, end)
+        quat = pin.Quaternion(placement.rotation)
+        shapes.append(
+            ObstacleShape(
+                f"human:{k}",
+                "capsule",
+                (float(radius) + inflation, length),
+                (
+                    float(placement.translation[0]),
+                    float(placement.translation[1]),
+                    float(placement.translation[2]),
+                ),
+                (float(quat.x), float(quat.y), float(quat.z), float(quat.w)),
+            )
+        )
+    return shapes

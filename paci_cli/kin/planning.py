@@ -17,6 +17,10 @@ from typing import NamedTuple
 import numpy as np
 
 from paci_cli.kin.robot import FloatArray
+from paci_cli.spec.planners import OPTIMIZING_PLANNERS
+
+PLANNER_ITERATIONS: dict[str, int] = {}
+"""Termination-condition evaluations of the last run of each planner (for calibration)."""
 
 StateCheck = Callable[[FloatArray], bool]
 """True when a configuration is free (not in collision)."""
@@ -35,6 +39,8 @@ class PlannerOptions:
         densify_step: largest joint step of the returned path [rad].
         shortcut_tries: random shortcuts tried between points along the path (after the
             vertex string pulling); 0 keeps the string-pulled path.
+        iterations_per_second: iteration budget of optimizing planners per second of
+            ``time_limit`` (they stop on this count, so that a seed reproduces).
     """
 
     planner: str = "RRTConnect"
@@ -44,6 +50,7 @@ class PlannerOptions:
     seed: int = 1
     densify_step: float = 0.05
     shortcut_tries: int = 100
+    iterations_per_second: int = 10000
 
     def __post_init__(self) -> None:
         if self.time_limit <= 0 or self.resolution <= 0 or self.densify_step <= 0:
@@ -196,14 +203,31 @@ def _ompl_plan(
         a[i] = float(start[i])
         b[i] = float(goal[i])
     setup.setStartAndGoalStates(a, b)
-    setup.solve(ob.timedPlannerTerminationCondition(options.time_limit))
+    count = [0]
+
+    def out_of_iterations() -> bool:
+        count[0] += 1
+        return count[0] > options.iterations_per_second * options.time_limit
+
+    if options.planner in OPTIMIZING_PLANNERS:
+        # anytime planners improve until stopped: stop them on a count, not on the clock, so
+        # a seed reproduces on any machine; the clock (3x the budget) only guards against hangs
+        by_count = ob.PlannerTerminationCondition(out_of_iterations)
+        stop = ob.plannerOrTerminationCondition(
+            by_count, ob.timedPlannerTerminationCondition(3.0 * options.time_limit)
+        )
+    else:
+        stop = ob.timedPlannerTerminationCondition(options.time_limit)
+    setup.solve(stop)
+    PLANNER_ITERATIONS[options.planner] = count[0]
     if not setup.haveExactSolutionPath():
+        del setup, planner, info, space, stop
         return None
     solution = setup.getSolutionPath()
     out = np.array(
         [[solution.getState(k)[i] for i in range(dof)] for k in range(solution.getStateCount())]
     )
-    del solution, setup, planner, info, space
+    del solution, setup, planner, info, space, stop
     return out
 
 

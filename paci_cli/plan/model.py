@@ -144,6 +144,10 @@ class SegmentRef(_Model):
     tool: ToolRef | None = None
     nominal_duration: float
     """[s]; 0 for a wait, which ends on the operator's confirmation."""
+    velocity_scale: float = 1.0
+    """Effective scale (global × segment) on the velocity limits the trajectory keeps."""
+    acceleration_scale: float = 1.0
+    """Effective scale (global × segment) on the acceleration limits the trajectory keeps."""
     stats: StatsRef = Field(default_factory=StatsRef)
 
 

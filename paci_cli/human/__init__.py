@@ -1,0 +1,1 @@
+"""The human: trace files, their synthesis, and the emulated sensor."""

@@ -1,0 +1,233 @@
+"""Human trace files (DESIGN §4, docs/trace-format.md): what the sensors saw of the operator.
+
+Long CSV, one row per body part per time stamp; each part is a capsule in the robot base frame.
+The loader streams the file, validates every row, and reports every problem as
+``file:line:col: error[code]: message`` (the column is the CSV field's position).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from paci_cli.errors import Diagnostic, UserError
+
+COLUMNS = ("time", "part", "x1", "y1", "z1", "x2", "y2", "z2", "radius", "event")
+EVENTS = ("confirm", "estop")
+MAX_PROBLEMS = 50
+"""Stop collecting problems after this many (a wrong file would list every line)."""
+
+
+class TraceFileError(UserError):
+    """A trace file has problems; ``diagnostics`` lists them."""
+
+
+class TraceEvent(NamedTuple):
+    """An operator event: ``confirm`` (ENTER after a wait) or ``estop``, at ``time`` [s]."""
+
+    time: float
+    kind: str
+
+
+@dataclass
+class PartTrack:
+    """The rows of one body part: times [s] and capsules (ends [m], radius [m])."""
+
+    name: str
+    times: list[float] = field(default_factory=list)
+    starts: list[tuple[float, float, float]] = field(default_factory=list)
+    ends: list[tuple[float, float, float]] = field(default_factory=list)
+    radii: list[float] = field(default_factory=list)
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(times, starts, ends, radii) as numpy arrays."""
+        return (
+            np.array(self.times),
+            np.array(self.starts).reshape(-1, 3),
+            np.array(self.ends).reshape(-1, 3),
+            np.array(self.radii),
+        )
+
+
+@dataclass
+class HumanTrace:
+    """A validated trace: body parts in order of first appearance, and events by time."""
+
+    parts: dict[str, PartTrack]
+    events: list[TraceEvent]
+    duration: float
+    source: str = ""
+
+    def confirms(self) -> list[float]:
+        """Times of the ``confirm`` events [s], in order."""
+        return [e.time for e in self.events if e.kind == "confirm"]
+
+    def estops(self) -> list[float]:
+        """Times of the ``estop`` events [s], in order."""
+        return [e.time for e in self.events if e.kind == "estop"]
+
+
+def _col(name: str) -> int:
+    return COLUMNS.index(name) + 1
+
+
+def _rows(path: Path) -> Iterator[tuple[int, list[str]]]:
+    with path.open(newline="", encoding="utf-8") as handle:
+        reader = csv.reader(handle)
+        for row in reader:
+            yield reader.line_num, row
+
+
+def load_trace(path: Path, display: str | None = None) -> HumanTrace:
+    """Read and validate a trace file.
+
+    Checks: the header; the column count of every row; finite numbers; non-decreasing times;
+    radius > 0; events known and without geometry; geometry rows with a part name.
+
+    Raises:
+        TraceFileError: with every problem found (up to MAX_PROBLEMS).
+    """
+    name = display if display is not None else str(path)
+    problems: list[Diagnostic] = []
+
+    def problem(line: int, col: int, code: str, message: str, hint: str | None = None) -> None:
+        problems.append(Diagnostic(name, line, col, code, message, hint))
+
+    if not path.is_file():
+        raise TraceFileError(
+            f"no such trace {name}",
+            [Diagnostic(name, 0, 0, "file-not-found", f"no such file: {name}")],
+        )
+    parts: dict[str, PartTrack] = {}
+    events: list[TraceEvent] = []
+    last_time = -math.inf
+    header_seen = False
+    try:
+        for line, row in _rows(path):
+            if len(problems) >= MAX_PROBLEMS:
+                break
+            if not row or (len(row) == 1 and not row[0].strip()):
+                continue
+            if not header_seen:
+                header_seen = True
+                got = [c.strip() for c in row]
+                if tuple(got) != COLUMNS:
+                    problem(
+                        line,
+                        1,
+                        "trace-header",
+                        "the header must be: " + ",".join(COLUMNS),
+                        f"found: {','.join(got)[:120]}",
+                    )
+                    break
+                continue
+            if len(row) != len(COLUMNS):
+                problem(line, 1, "trace-row", f"expected {len(COLUMNS)} fields, found {len(row)}")
+                continue
+            cells = [c.strip() for c in row]
+            try:
+                t = float(cells[0])
+            except ValueError:
+                problem(line, 1, "trace-value", f"time: {cells[0]!r} is not a number")
+                continue
+            if not math.isfinite(t):
+                problem(line, 1, "trace-value", f"time: {cells[0]} is not a finite number")
+                continue
+            if t < last_time:
+                problem(
+                    line,
+                    1,
+                    "trace-order",
+                    f"time {t:g} s goes back (the previous row is at {last_time:g} s)",
+                    "rows must be sorted by time",
+                )
+                continue
+            last_time = t
+            event = cells[9]
+            geometry = cells[2:9]
+            if event:
+                if event not in EVENTS:
+                    from paci_cli.registry import did_you_mean
+
+                    close = did_you_mean(event, list(EVENTS))
+                    problem(
+                        line,
+                        _col("event"),
+                        "trace-event",
+                        f"unknown event {event!r}",
+                        f"did you mean '{close}'?" if close else "events: " + ", ".join(EVENTS),
+                    )
+                    continue
+                if any(geometry) or cells[1]:
+                    problem(
+                        line, _col("part"), "trace-row", "an event row carries no part or geometry"
+                    )
+                    continue
+                events.append(TraceEvent(t, event))
+                continue
+            part = cells[1]
+            if not part:
+                problem(line, _col("part"), "trace-row", "a geometry row needs a part name")
+                continue
+            values: list[float] = []
+            bad = False
+            for k, text in enumerate(geometry):
+                col = k + 3
+                try:
+                    value = float(text)
+                except ValueError:
+                    problem(
+                        line, col, "trace-value", f"{COLUMNS[col - 1]}: {text!r} is not a number"
+                    )
+                    bad = True
+                    break
+                if not math.isfinite(value):
+                    problem(line, col, "trace-value", f"{COLUMNS[col - 1]}: {text} is not finite")
+                    bad = True
+                    break
+                values.append(value)
+            if bad:
+                continue
+            if values[6] <= 0:
+                problem(line, _col("radius"), "trace-value", f"radius {values[6]:g} m must be > 0")
+                continue
+            track = parts.setdefault(part, PartTrack(part))
+            track.times.append(t)
+            track.starts.append((values[0], values[1], values[2]))
+            track.ends.append((values[3], values[4], values[5]))
+            track.radii.append(values[6])
+    except UnicodeDecodeError:
+        problem(1, 1, "encoding", "the file is not UTF-8 text")
+    except csv.Error as exc:
+        problem(1, 1, "trace-row", f"not a CSV file: {exc}")
+    if not header_seen and not problems:
+        problem(
+            1, 1, "trace-header", "the file is empty", "the first line is: " + ",".join(COLUMNS)
+        )
+    if problems:
+        raise TraceFileError(f"{name}: {len(problems)} problem(s)", problems)
+    duration = max(0.0, last_time)
+    return HumanTrace(parts=parts, events=events, duration=duration, source=name)
+
+
+def write_trace(path: Path, rows: list[tuple[float, str, tuple[float, ...], float, str]]) -> None:
+    """Write rows (time, part, (x1, y1, z1, x2, y2, z2), radius, event) atomically."""
+    import io
+
+    from paci_cli.io import atomic_write_text
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(COLUMNS)
+    for t, part, coords, radius, event in rows:
+        if event:
+            writer.writerow([f"{t:.3f}", "", "", "", "", "", "", "", "", event])
+        else:
+            writer.writerow([f"{t:.3f}", part, *(f"{c:.4f}" for c in coords), f"{radius:.4f}", ""])
+    atomic_write_text(path, buffer.getvalue())
