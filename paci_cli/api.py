@@ -152,3 +152,72 @@ def read_plan(path: Path, display: str | None = None) -> Plan:
     from paci_cli.plan.io import read_plan as _read
 
     return _read(path, display)
+
+
+def robot_for_plan(plan: Plan, display: str) -> Any:
+    """Load the robot a plan was compiled for; refuse it if the model changed since."""
+    from paci_cli.errors import RobotModelError
+    from paci_cli.kin.robot import load_robot
+    from paci_cli.plan.io import check_robot
+    from paci_cli.robots import RobotDescription
+
+    try:
+        robot = load_robot(RobotDescription.model_validate(plan.robot.description))
+    except RobotModelError as exc:
+        from paci_cli.errors import PlanFileError
+
+        raise PlanFileError(str(exc), [Diagnostic(display, 0, 0, "plan-file", str(exc))]) from None
+    check_robot(plan, robot.name, robot.sha256, display)
+    return robot
+
+
+def run_plan_files(
+    plan_path: Path,
+    trace_path: Path,
+    out: Path | None,
+    options: Any = None,
+    sensor_options: Any = None,
+    on_cycle: Any = None,
+) -> Any:
+    """Run a plan file against a trace file; write the run directory ``out`` when given.
+
+    Returns:
+        The :class:`paci_cli.run.loop.RunResult`.
+
+    Raises:
+        PlanFileError, TraceFileError: bad inputs (nothing is run).
+    """
+    from paci_cli.backends.sim import SimBackend
+    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
+    from paci_cli.human.trace import load_trace
+    from paci_cli.run.loop import RunOptions, run_plan
+    from paci_cli.run.recorder import RunRecorder
+
+    plan = read_plan(plan_path, str(plan_path))
+    robot = robot_for_plan(plan, str(plan_path))
+    trace = load_trace(trace_path, str(trace_path))
+    sensor = EmulatedSensor(trace, sensor_options or SensorOptions())
+    recorder = RunRecorder(out, robot.joint_names) if out is not None else None
+    return run_plan(
+        plan,
+        robot,
+        sensor,
+        trace.estops(),
+        trace.confirms(),
+        SimBackend(),
+        options or RunOptions(),
+        recorder,
+        on_cycle,
+    )
+
+
+def synthesize_trace(plan_path: Path, out: Path, obstruction: Any = None, **settings: Any) -> int:
+    """Write a synthetic trace for a plan (see :mod:`paci_cli.human.synth`); return its rows."""
+    from paci_cli.human.synth import synthesize
+    from paci_cli.human.trace import write_trace
+
+    plan = read_plan(plan_path, str(plan_path))
+    robot = robot_for_plan(plan, str(plan_path))
+    rows = synthesize(plan, robot, obstruction, **settings)
+    write_trace(out, rows)
+    return len(rows)

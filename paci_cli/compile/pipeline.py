@@ -123,6 +123,7 @@ def _robot_ref(loaded: LoadedTask, robot: RobotModel, home: FloatArray) -> Robot
         velocity_scale=loaded.task.robot.velocity_scale,
         acceleration_scale=loaded.task.robot.acceleration_scale,
         home=home.tolist(),
+        description=robot.description.model_dump(mode="json"),
         gripper=None
         if g is None
         else GripperRef(

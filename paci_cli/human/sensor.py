@@ -74,9 +74,13 @@ class EmulatedSensor:
         self.options = options or SensorOptions()
         self._tracks = {name: track.arrays() for name, track in trace.parts.items()}
         self._cached: SensorReading | None = None
+        self._valid_from = math.inf
+        self._valid_until = -math.inf
 
     def read(self, t: float) -> SensorReading:
         """The latest sample available at ``t`` (capture at k / rate, available after latency)."""
+        if self._valid_from <= t < self._valid_until and self._cached is not None:
+            return self._cached
         o = self.options
         k = math.floor((t - o.latency) * o.rate + 1e-9)
         if k < 0:
@@ -102,4 +106,6 @@ class EmulatedSensor:
         capsules = CapsuleSet(np.array(starts), np.array(ends), np.array(radii)) if names else EMPTY
         reading = SensorReading(k, stamp, tuple(names), capsules, fault)
         self._cached = reading
+        self._valid_from = k / o.rate + o.latency - 1e-9 / o.rate
+        self._valid_until = (k + 1) / o.rate + o.latency - 1e-9 / o.rate
         return reading

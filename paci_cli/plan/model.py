@@ -62,6 +62,8 @@ class RobotRef(_Model):
     acceleration_scale: float
     home: list[float]
     gripper: GripperRef | None
+    description: dict[str, object]
+    """The robot description the plan was compiled with (``run`` loads the robot from it)."""
 
 
 class ObstacleRef(_Model):

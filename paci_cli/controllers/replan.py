@@ -1,0 +1,51 @@
+"""Replan: from the stop, plan a new path to the segment's goal around the inflated obstacle."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from paci_cli.controllers.base import Controller, Situation
+
+RETRY_AFTER = 0.5
+"""Wait this long [s] after a failed attempt before planning again."""
+
+
+class Replan(Controller):
+    """From the stop, plan to the segment goal around the obstacle inflated by R; follow it."""
+
+    kind: ClassVar[str] = "replan"
+    reconnect: ClassVar[bool] = False
+
+    def initialise(self, now: float) -> None:
+        """Stop first; plan once at rest."""
+        super().initialise(now)
+        self.state = "stopping"
+        self.next_attempt = now
+        self.inflation = self.segment.distances.inflation
+
+    def update(self, situation: Situation) -> float:
+        """Stop, plan around, follow; a virtual collision (closer than R) stops and replans."""
+        if self.state == "following":
+            if situation.distance <= self.inflation:
+                self.segment.emit(
+                    "virtual_collision",
+                    situation.t,
+                    distance=situation.distance,
+                    inflation=self.inflation,
+                )
+                self.state = "stopping"
+                self.blocked = True
+                return 0.0
+            self.blocked = False
+            return 1.0
+        self.blocked = True
+        if not situation.stopped or situation.t < self.next_attempt:
+            return 0.0
+        detour = self.segment.plan_around(situation, reconnect=self.reconnect)
+        if detour is None:
+            self.next_attempt = situation.t + RETRY_AFTER
+            return 0.0
+        self.inflation = detour.inflation
+        self.state = "following"
+        self.blocked = False
+        return 1.0

@@ -1,0 +1,44 @@
+"""Stop and go: stop within the reaction distance t, resume the path when clear."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from paci_cli.controllers.base import Controller, Situation
+
+RESUME_HYSTERESIS = 0.02
+"""The path must be this much farther than t [m] before the robot resumes."""
+
+RESUME_DWELL = 0.2
+"""And stay so for this long [s]."""
+
+
+class StopAndGo(Controller):
+    """Stop within the reaction distance t; resume the original path when clear (hysteresis)."""
+
+    kind: ClassVar[str] = "stop_and_go"
+
+    def initialise(self, now: float) -> None:
+        """Start by following."""
+        super().initialise(now)
+        self.clear_since: float | None = None
+
+    def threshold(self) -> float:
+        """Distance at which this controller stops [m]."""
+        return self.segment.distances.reaction
+
+    def update(self, situation: Situation) -> float:
+        """Stop at or below the threshold; resume after the hysteresis and dwell."""
+        threshold = self.threshold()
+        if situation.distance <= threshold:
+            self.blocked = True
+            self.clear_since = None
+        elif self.blocked:
+            if situation.distance > threshold + RESUME_HYSTERESIS:
+                if self.clear_since is None:
+                    self.clear_since = situation.t
+                if situation.t - self.clear_since >= RESUME_DWELL:
+                    self.blocked = False
+            else:
+                self.clear_since = None
+        return 0.0 if self.blocked else 1.0

@@ -1,0 +1,1 @@
+"""The online module: execute a plan against the sensed human, switching controllers by cost."""

@@ -1,0 +1,294 @@
+"""One segment's execution: costs, switching, the active controller, and the robot's motion."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+import numpy as np
+
+from paci_cli.controllers import CONTROLLERS
+from paci_cli.controllers.base import Controller, Situation
+from paci_cli.plan.model import BehaviorRef, SegmentRef
+from paci_cli.run.follower import Command, Follower, Reference
+from paci_cli.run.replanning import (
+    AroundFailed,
+    Detour,
+    effective_inflation,
+    first_clear_index,
+    plan_around,
+)
+
+if TYPE_CHECKING:
+    from paci_cli.run.loop import RunContext
+
+SWITCH_DWELL = 0.3
+"""A controller stays active at least this long [s] before the logic switches again."""
+
+SWITCH_MARGIN = 0.02
+"""A challenger must be cheaper by this fraction of the active cost (plus 0.01) to take over."""
+
+MIN_DISTANCE = 1e-3
+"""Distances below this [m] count as this in the cost's C_dist / distance term."""
+
+
+class Distances(NamedTuple):
+    """A segment's distances [m]: reaction t, inflation R, emergency, alert."""
+
+    reaction: float
+    inflation: float
+    emergency: float
+    alert: float
+
+
+@dataclass
+class SegmentStats:
+    """What the summary reports of one segment."""
+
+    stops: int = 0
+    stopped_time: float = 0.0
+    delay: float = 0.0
+    switches: list[dict[str, Any]] = field(default_factory=list)
+    used: list[str] = field(default_factory=list)
+    min_separation: float = math.inf
+    alerts: int = 0
+    replans: int = 0
+    reconnects: int = 0
+    failed_plans: int = 0
+
+
+_REFERENCES: dict[int, tuple[object, Reference]] = {}
+
+
+def reference_of(segment: SegmentRef) -> Reference:
+    """The segment's trajectory as numpy arrays, converted once per trajectory object.
+
+    The cache keeps the trajectory object alive beside its arrays, so an id is never reused
+    for another trajectory while its entry exists.
+    """
+    tr = segment.trajectory
+    cached = _REFERENCES.get(id(tr))
+    if cached is not None and cached[0] is tr:
+        return cached[1]
+    reference = Reference(np.array(tr.t), np.array(tr.q), np.array(tr.qd), np.array(tr.qdd))
+    if len(_REFERENCES) > 4096:
+        _REFERENCES.clear()
+    _REFERENCES[id(tr)] = (tr, reference)
+    return reference
+
+
+def cost(terms: Any, distance: float, delay: float) -> float:
+    """Paper Eq. 1: C_base + C_dist / distance + C_delay · delay."""
+    dist = 0.0 if math.isinf(distance) else terms.dist / max(distance, MIN_DISTANCE)
+    return float(terms.base + dist + terms.delay * delay)
+
+
+class SegmentRun:
+    """Executes one plan segment (the tick loop calls :meth:`step` every cycle)."""
+
+    def __init__(
+        self,
+        run: RunContext,
+        segment: SegmentRef,
+        behavior: BehaviorRef,
+        start_time: float,
+    ) -> None:
+        self.run = run
+        self.segment = segment
+        self.behavior = behavior
+        self.start_time = start_time
+        self.distances = Distances(
+            behavior.reaction_distance,
+            behavior.inflation_radius,
+            behavior.emergency_distance,
+            behavior.alert_distance,
+        )
+        self.original = reference_of(segment)
+        self.follower = Follower(self.original, run.acceleration_limits)
+        self.velocity_limits = run.velocity_limits * segment.velocity_scale
+        self.acceleration_limits = run.acceleration_limits * segment.acceleration_scale
+        self.controllers: dict[str, Controller] = {
+            name: CONTROLLERS.get(name)(self) for name in behavior.controllers
+        }
+        self.stats = SegmentStats()
+        self.costs: dict[str, float] = {}
+        self._terms = [
+            (name, behavior.costs[name].base, behavior.costs[name].dist, behavior.costs[name].delay)
+            for name in behavior.controllers
+        ]
+        self.obstacle_stopped = False
+        self.on_original = True
+        self.failsafe = False
+        self.plans = 0
+        self.is_wait = segment.tool is not None and segment.tool.action == "wait"
+        self.confirmed = False
+        initial = self._evaluate(math.inf, 0.0)
+        self.active_name = min(initial, key=lambda k: initial[k])
+        self.active_since = start_time
+        self.stats.used.append(self.active_name)
+        self.controllers[self.active_name].initialise(start_time)
+
+    # -- services for the controllers ------------------------------------------------------
+    def emit(self, kind: str, t: float, **fields: Any) -> None:
+        """Record an event of this segment."""
+        self.run.emit(kind, t, self.segment.id, **fields)
+
+    def set_alert(self, on: bool, t: float, distance: float) -> None:
+        """Switch the operator alert (the backend's alarm) on or off."""
+        if on:
+            self.stats.alerts += 1
+        self.run.backend.alert(on, f"segment {self.segment.id}: keep clear")
+        self.emit("alert", t, on=on, distance=None if math.isinf(distance) else round(distance, 4))
+
+    def plan_around(self, situation: Situation, reconnect: bool) -> Detour | None:
+        """Plan a detour from the current stop (see :mod:`paci_cli.run.replanning`)."""
+        run = self.run
+        reading = run.reading
+        start = self.follower.last.q
+        clearance = situation.distance
+        inflation = effective_inflation(self.distances.inflation, clearance)
+        self.plans += 1
+        seed = run.plan_seed(self.segment.index, self.plans)
+        kind = "reconnect" if reconnect else "replan"
+        goal = self.original.q[-1]
+        tail = None
+        try:
+            if reconnect:
+                path = self.original.q
+                here = self._original_index(start)
+                k = first_clear_index(
+                    run.robot, run.static, reading.capsules, inflation, path, here
+                )
+                if k is None:
+                    raise AroundFailed("the rest of the original path stays blocked")
+                goal, tail = path[k], path[k:]
+            detour = plan_around(
+                run.robot,
+                run.static,
+                reading.capsules,
+                inflation,
+                start,
+                goal,
+                tail,
+                self.velocity_limits,
+                self.acceleration_limits,
+                seed,
+                run.step,
+                run.online_planning,
+            )
+        except AroundFailed as exc:
+            self.stats.failed_plans += 1
+            self.emit(kind, situation.t, ok=False, reason=str(exc))
+            return None
+        run.plan_latencies.append((kind, detour.latency))
+        if reconnect:
+            self.stats.reconnects += 1
+        else:
+            self.stats.replans += 1
+        self.emit(
+            kind,
+            situation.t,
+            ok=True,
+            latency_ms=round(detour.latency * 1000, 3),
+            inflation=round(detour.inflation, 4),
+            duration=round(detour.reference.duration, 3),
+            validity_checks=detour.validity_checks,
+        )
+        self.follower = Follower(detour.reference, run.acceleration_limits)
+        self.on_original = False
+        return detour
+
+    def _original_index(self, q: Any) -> int:
+        """Where on the original path the robot is (nearest sample once it left the path)."""
+        if self.on_original:
+            return int(np.searchsorted(self.original.t, self.follower.tau, side="left"))
+        return int(np.argmin(np.linalg.norm(self.original.q - q, axis=1)))
+
+    # -- the cycle -------------------------------------------------------------------------
+    def _evaluate(self, distance: float, delay: float) -> dict[str, float]:
+        inverse = 0.0 if math.isinf(distance) else 1.0 / max(distance, MIN_DISTANCE)
+        self.costs = {
+            name: base + dist * inverse + slope * delay for name, base, dist, slope in self._terms
+        }
+        return self.costs
+
+    def enter_failsafe(self, t: float) -> None:
+        """Fail-safe overrides the behaviour: stop within the limits; no switching after."""
+        if self.failsafe:
+            return
+        from paci_cli.controllers.fail_safe import FailSafe
+
+        self.controllers[self.active_name].terminate(t)
+        self.failsafe = True
+        self.controllers["fail_safe"] = FailSafe(self)
+        self.controllers["fail_safe"].initialise(t)
+        previous = self.active_name
+        self.active_name = "fail_safe"
+        self.stats.used.append("fail_safe")
+        self.stats.switches.append({"time": round(t, 4), "from": previous, "to": "fail_safe"})
+
+    def _switch(self, t: float) -> None:
+        if self.failsafe:
+            return
+        active = self.active_name
+        best = min(self.costs, key=lambda k: self.costs[k])
+        if best == active or t - self.active_since < SWITCH_DWELL:
+            return
+        current = self.costs[active]
+        if self.costs[best] >= current - (SWITCH_MARGIN * abs(current) + 0.01):
+            return
+        self.controllers[active].terminate(t)
+        self.controllers[best].initialise(t)
+        self.active_name = best
+        self.active_since = t
+        if best not in self.stats.used:
+            self.stats.used.append(best)
+        switch = {
+            "time": round(t, 4),
+            "from": active,
+            "to": best,
+            "cost_from": round(current, 4),
+            "cost_to": round(self.costs[best], 4),
+        }
+        self.stats.switches.append(switch)
+        self.emit("switch", t, **{k: v for k, v in switch.items() if k != "time"})
+
+    def confirm(self, t: float) -> None:
+        """The operator confirmed (ENTER): a wait ends."""
+        self.confirmed = True
+        self.emit("confirm", t)
+
+    @property
+    def done(self) -> bool:
+        """The segment has reported completion."""
+        if self.is_wait:
+            return self.confirmed
+        return self.follower.done
+
+    def step(self, t: float, dt: float, distance: float) -> Command:
+        """One control cycle: costs, switching, the active controller, the motion."""
+        self.stats.min_separation = min(self.stats.min_separation, distance)
+        self._evaluate(distance, self.stats.delay)
+        self._switch(t)
+        controller = self.controllers[self.active_name]
+        situation = Situation(t, distance, self.stats.delay, self.follower.stopped)
+        target = controller.update(situation)
+        command = self.follower.step(dt, target)
+        at_rest = self.follower.stopped and not self.follower.done
+        if at_rest and controller.blocked:
+            self.stats.delay += dt
+            self.stats.stopped_time += dt
+            if not self.obstacle_stopped:
+                self.obstacle_stopped = True
+                self.stats.stops += 1
+                shown = None if math.isinf(distance) else round(distance, 4)
+                self.emit("stop", t, controller=self.active_name, distance=shown)
+        elif self.obstacle_stopped and not at_rest:
+            self.obstacle_stopped = False
+            self.emit("resume", t, controller=self.active_name)
+        return command
+
+    def finish(self, t: float) -> None:
+        """Terminate the active controller at the segment's end."""
+        self.controllers[self.active_name].terminate(t)
