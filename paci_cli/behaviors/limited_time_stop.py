@@ -14,6 +14,6 @@ class Spec(BehaviorSpec):
     controllers: ClassVar[tuple[str, ...]] = ("stop_and_go", "reconnect", "replan")
     default_costs: ClassVar[dict[str, Cost]] = {
         "stop_and_go": Cost(base=0.0, dist=0.05, delay=1.0),
-        "reconnect": Cost(base=2.5, dist=0.15, delay=0.0),
-        "replan": Cost(base=3.0, dist=0.1, delay=0.0),
+        "reconnect": Cost(base=3.0, dist=0.15, delay=0.0),
+        "replan": Cost(base=3.5, dist=0.15, delay=0.0),
     }

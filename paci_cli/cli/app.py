@@ -5,7 +5,7 @@ from __future__ import annotations
 import typer
 
 from paci_cli import __version__
-from paci_cli.cli import compile, kinds, plan, schema, validate
+from paci_cli.cli import compare, compile, kinds, plan, run, schema, trace, validate
 
 app = typer.Typer(
     name="paci",
@@ -33,6 +33,9 @@ def _root(
 
 app.command()(validate.validate)
 app.command()(compile.compile)
+app.command()(trace.trace)
+app.command()(run.run)
+app.command()(compare.compare)
 app.add_typer(plan.app, name="plan")
 app.command()(schema.schema)
 app.command()(kinds.kinds)

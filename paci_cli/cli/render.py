@@ -89,3 +89,73 @@ def print_plan_table(plan: Plan, console: Console | None = None) -> None:
             str(s.index + 1), s.id, s.kind, s.technique, planner, f"{planning:.1f}", duration
         )
     console.print(table)
+
+
+def print_run_table(summary: dict[str, object], console: Console | None = None) -> None:
+    """One row per executed segment: behaviour, duration vs nominal, stops, switches."""
+    console = _console(console)
+    table = Table(title=f"run: {summary['status']}", title_justify="left")
+    for column in (
+        "id",
+        "behavior",
+        "start",
+        "duration",
+        "nominal",
+        "stops",
+        "switches",
+        "min sep",
+    ):
+        table.add_column(
+            column, justify="left" if column in ("id", "behavior", "switches") else "right"
+        )
+    for s in summary["segments"]:  # type: ignore[attr-defined]
+        switches = ", ".join(f"{w['from']}→{w['to']} @{w['time']:.2f}" for w in s["switches"])
+        sep = "-" if s["min_separation"] is None else f"{s['min_separation']:.3f}"
+        table.add_row(
+            s["id"],
+            s["behavior"],
+            f"{s['start']:.2f}",
+            f"{s['duration']:.2f}",
+            f"{s['nominal_duration']:.2f}",
+            str(s["stops"]),
+            switches,
+            sep,
+        )
+    console.print(table)
+
+
+def print_comparison(
+    runs: list[tuple[str, dict[str, object]]], console: Console | None = None
+) -> None:
+    """Cumulative end time per segment for several runs, then each run's stop decisions."""
+    console = _console(console)
+    table = Table(title="cumulative execution time per segment [s]", title_justify="left")
+    table.add_column("#", justify="right")
+    table.add_column("segment")
+    for name, _ in runs:
+        table.add_column(name, justify="right")
+    rows: dict[str, list[str]] = {}
+    order: list[str] = []
+    for k, (_, summary) in enumerate(runs):
+        for s in summary["segments"]:  # type: ignore[attr-defined]
+            if s["id"] not in rows:
+                rows[s["id"]] = [""] * len(runs)
+                order.append(s["id"])
+            rows[s["id"]][k] = f"{s['end']:.2f}"
+    for i, segment in enumerate(order, start=1):
+        table.add_row(str(i), segment, *rows[segment])
+    table.add_row("", "status", *(str(summary["status"]) for _, summary in runs))
+    console.print(table)
+    for name, summary in runs:
+        for s in summary["segments"]:  # type: ignore[attr-defined]
+            if not s["stops"] and not s["switches"]:
+                continue
+            switches = (
+                "; ".join(f"{w['from']} → {w['to']} at {w['time']:.2f} s" for w in s["switches"])
+                or "no switch"
+            )
+            console.print(
+                f"{name}: {s['id']} ({s['behavior']}): {s['duration']:.2f} s "
+                f"(nominal {s['nominal_duration']:.2f} s), {s['stops']} stop(s), "
+                f"stopped {s['stopped_time']:.2f} s, {switches}"
+            )

@@ -8,12 +8,11 @@ import numpy as np
 
 from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
 from paci_cli.kin.cartesian import LineFailed, follow_line
-from paci_cli.kin.collision import CollisionWorld
 from paci_cli.kin.planning import (
     NoPathFound,
     PlannerOptions,
-    StateCheck,
     densify,
+    padded_check,
     path_length,
     plan_joint_path,
 )
@@ -23,33 +22,10 @@ from paci_cli.kin.robot import FloatArray
 Loc = tuple[str | int, ...]
 
 
-PLANNING_MARGIN = 0.01
-"""Clearance [m] planned motions keep from obstacles: collision checks are discrete (every
-0.02 rad), and between two checks a link may move several millimetres."""
-
-ENDPOINT_RELIEF = 0.15
-"""Joint-space radius [rad] around a start or goal that is itself closer than the margin to an
-obstacle, inside which only true contact counts (so a grasp pose near the table is usable)."""
-
-
-def padded_check(world: CollisionWorld, start: FloatArray, goal: FloatArray) -> StateCheck:
-    """Validity with :data:`PLANNING_MARGIN` clearance, relieved near tight endpoints."""
-    padded = world.with_margin(PLANNING_MARGIN)
-    tight = [p for p in (start, goal) if padded.in_collision(p)]
-
-    def free(q: FloatArray) -> bool:
-        if not padded.in_collision(q):
-            return True
-        near = any(float(np.linalg.norm(q - p)) < ENDPOINT_RELIEF for p in tight)
-        return near and not world.in_collision(q)
-
-    return free
-
-
 def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) -> FloatArray:
     """A collision-free joint path start → goal (straight if possible, else the planner).
 
-    Motions keep :data:`PLANNING_MARGIN` from obstacles (see :func:`padded_check`).
+    Motions keep a clearance margin from obstacles (see :func:`kin.planning.padded_check`).
     """
     options = PlannerOptions(planner=job.planner, time_limit=job.planning_time, seed=job.seed)
     check = padded_check(job.world, start, goal)

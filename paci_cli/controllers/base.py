@@ -39,6 +39,11 @@ class Controller:
         self.blocked = False
         """True while this controller holds the robot because of an obstacle."""
 
+    @property
+    def committed(self) -> bool:
+        """True while the controller executes a path of its own that must not be cut short."""
+        return False
+
     def initialise(self, now: float) -> None:
         """Called when the switching logic activates this controller."""
         self.blocked = False

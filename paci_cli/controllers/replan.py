@@ -7,7 +7,7 @@ from typing import ClassVar
 from paci_cli.controllers.base import Controller, Situation
 
 RETRY_AFTER = 0.5
-"""Wait this long [s] after a failed attempt before planning again."""
+"""Wait this long [s] after a failed attempt, or a virtual collision, before planning again."""
 
 
 class Replan(Controller):
@@ -22,11 +22,19 @@ class Replan(Controller):
         self.state = "stopping"
         self.next_attempt = now
         self.inflation = self.segment.distances.inflation
+        self.rejoin_time = float("inf")
+
+    @property
+    def committed(self) -> bool:
+        """Following its own detour."""
+        return self.state == "following"
 
     def update(self, situation: Situation) -> float:
         """Stop, plan around, follow; a virtual collision (closer than R) stops and replans."""
         if self.state == "following":
-            if situation.distance <= self.inflation:
+            # a detour keeps R from the human as sensed when it was planned; later samples move
+            # by the sensor noise, so only coming closer than R minus that is a virtual collision
+            if situation.distance < self.inflation - self.segment.run.noise_allowance:
                 self.segment.emit(
                     "virtual_collision",
                     situation.t,
@@ -35,6 +43,7 @@ class Replan(Controller):
                 )
                 self.state = "stopping"
                 self.blocked = True
+                self.next_attempt = situation.t + RETRY_AFTER
                 return 0.0
             self.blocked = False
             return 1.0
@@ -46,6 +55,7 @@ class Replan(Controller):
             self.next_attempt = situation.t + RETRY_AFTER
             return 0.0
         self.inflation = detour.inflation
+        self.rejoin_time = detour.rejoin_time
         self.state = "following"
         self.blocked = False
         return 1.0

@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from paci_cli.kin.collision import CollisionWorld
 from paci_cli.kin.robot import FloatArray
 from paci_cli.spec.planners import OPTIMIZING_PLANNERS
 
@@ -158,6 +159,29 @@ def random_shortcuts(
         if motion_free(check, path[i], path[j], resolution):
             path = densify(np.concatenate([path[: i + 1], path[j:]]), step)
     return shortcut(path, check, resolution)
+
+
+PLANNING_MARGIN = 0.01
+"""Clearance [m] planned motions keep from obstacles: collision checks are discrete (every
+0.02 rad), and between two checks a link may move several millimetres."""
+
+ENDPOINT_RELIEF = 0.15
+"""Joint-space radius [rad] around a start or goal that is itself closer than the margin to an
+obstacle, inside which only true contact counts (so a grasp pose near the table is usable)."""
+
+
+def padded_check(world: CollisionWorld, start: FloatArray, goal: FloatArray) -> StateCheck:
+    """Validity with :data:`PLANNING_MARGIN` clearance, relieved near tight endpoints."""
+    padded = world.with_margin(PLANNING_MARGIN)
+    tight = [p for p in (start, goal) if padded.in_collision(p)]
+
+    def free(q: FloatArray) -> bool:
+        if not padded.in_collision(q):
+            return True
+        near = any(float(np.linalg.norm(q - p)) < ENDPOINT_RELIEF for p in tight)
+        return near and not world.in_collision(q)
+
+    return free
 
 
 def _ompl_plan(

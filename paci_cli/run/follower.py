@@ -5,10 +5,10 @@ planned; σ = 0: stopped). Joint velocity and acceleration are then
 
     qd = qd_ref(τ) σ,      qdd = qdd_ref(τ) σ² + qd_ref(τ) σ̇,
 
-so σ ≤ 1 keeps the velocity within the trajectory's own limits, and σ̇ is chosen each cycle
-inside the interval that keeps |qdd| ≤ a_max for every joint. σ̇ = 0 is always inside it
-(|qdd_ref σ²| ≤ |qdd_ref| ≤ a_max), so the interval is never empty: a stop decelerates along
-the path as fast as the limits allow, never faster, and never leaves the path.
+so σ ≤ 1 keeps the velocity within the trajectory's own limits. Each cycle the new rate is
+chosen, in discrete form, so that the commanded velocity changes by at most a_max·dt on every
+joint; keeping the rate is always admissible (the reference keeps the limits itself), so a stop
+decelerates along the path as fast as the limits allow, never faster, and never leaves it.
 """
 
 from __future__ import annotations
@@ -50,9 +50,13 @@ class Command(NamedTuple):
 class Follower:
     """Tracks a :class:`Reference` at rate σ, within the joint acceleration limits."""
 
+    MARGIN = 0.95
+    """Fraction of the acceleration limits a rate change may use (the rest absorbs the
+    approximations of one control step)."""
+
     def __init__(self, reference: Reference, acceleration_limits: FloatArray) -> None:
         self.reference = reference
-        self.limits = acceleration_limits
+        self.limits = acceleration_limits * self.MARGIN
         self.tau = 0.0
         self.sigma = 0.0
         self._duration = reference.duration
@@ -104,41 +108,48 @@ class Follower:
         qdd = ref.qdd[i] + s * (ref.qdd[i + 1] - ref.qdd[i])
         return q, qd, qdd
 
-    def rate_bounds(self) -> tuple[float, float]:
-        """Admissible σ̇ [1/s] now: every joint's |qdd_ref σ² + qd_ref σ̇| ≤ a_max."""
-        _, qd, qdd = self._here
-        moving = np.abs(qd) >= 1e-9
+    def _admissible(self, v0: FloatArray, qd1: FloatArray, dt: float) -> tuple[float, float]:
+        """Rates σ1 ∈ [0, 1] whose commanded velocity qd1·σ1 is within a·dt of v0."""
+        moving = np.abs(qd1) >= 1e-9
         if not moving.any():
-            return -np.inf, np.inf
-        base = qdd[moving] * self.sigma**2
-        v = qd[moving]
-        a = (-self.limits[moving] - base) / v
-        b = (self.limits[moving] - base) / v
-        low = float(np.max(np.minimum(a, b)))
-        high = float(np.min(np.maximum(a, b)))
-        return min(low, 0.0), max(high, 0.0)
+            return 0.0, 1.0
+        step = self.limits[moving] * dt
+        a = (v0[moving] - step) / qd1[moving]
+        b = (v0[moving] + step) / qd1[moving]
+        return max(0.0, float(np.max(np.minimum(a, b)))), min(1.0, float(np.min(np.maximum(a, b))))
 
     def step(self, dt: float, target_sigma: float) -> Command:
-        """Advance one control cycle of ``dt`` [s] towards rate ``target_sigma`` (0 or 1)."""
+        """Advance one control cycle of ``dt`` [s] towards rate ``target_sigma`` (0 or 1).
+
+        The new rate σ1 is the one nearest the target whose commanded velocity
+        qd_ref(τ1)·σ1 differs from the current command by at most a_max·dt on every joint.
+        """
         if self.done:
             q = self.reference.q[-1]
             self.sigma = 0.0
             self.last = Command(q.copy(), np.zeros_like(q), np.zeros_like(q))
             return self.last
-        _, qd0, qdd0 = self._here
-        if target_sigma == self.sigma:
-            rate = 0.0
+        v0 = self.last.qd
+        sigma0 = self.sigma
+        if target_sigma == sigma0:
+            sigma = sigma0
+        elif self.tau == 0.0:  # at rest at the start, where the reference itself is at rest
+            sigma = target_sigma
         else:
-            low, high = self.rate_bounds()
-            rate = min(max((target_sigma - self.sigma) / dt, low), high)
-        sigma = min(1.0, max(0.0, self.sigma + rate * dt))
-        rate = (sigma - self.sigma) / dt
-        qdd = qdd0 * (self.sigma * self.sigma) + qd0 * rate
-        if self.sigma > 0.0 or sigma > 0.0:
-            # explicit in the new rate: at σ = 1 the robot is exactly on the plan's samples
-            self.tau = min(self._duration, self.tau + sigma * dt)
+            _, qd1, _ = self._sample(min(self._duration, self.tau + sigma0 * dt))
+            low, high = self._admissible(v0, qd1, dt)
+            sigma = sigma0 if low > high else min(max(target_sigma, low), high)
+        if sigma0 > 0.0 or sigma > 0.0:
+            # at a constant rate (and at the start), exactly rate·dt: at σ = 1 the robot is on
+            # the plan's own samples; while the rate changes, by the old rate, which is where
+            # the admissible interval was computed
+            constant = sigma == sigma0 or self.tau == 0.0
+            advance = sigma * dt if constant else sigma0 * dt
+            self.tau = min(self._duration, self.tau + advance)
             self._here = self._sample(self.tau)
         self.sigma = sigma
-        q, qd, _ = self._here
-        self.last = Command(q, qd * sigma, qdd)
+        q, qd, qdd_ref = self._here
+        command_qd = qd * sigma
+        qdd = qdd_ref * (sigma * sigma) if sigma == sigma0 else (command_qd - v0) / dt
+        self.last = Command(q, command_qd, qdd)
         return self.last

@@ -26,7 +26,7 @@ from paci_cli.kin.collision import DistanceQuery, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.plan.model import BehaviorRef, CostRef, Plan
 from paci_cli.run.recorder import RunRecorder
-from paci_cli.run.replanning import OnlinePlanning
+from paci_cli.run.replanning import OnlinePlanning, warm_up
 from paci_cli.run.segment import SegmentRun
 
 PAYLOAD_RADIUS = 0.026
@@ -49,6 +49,9 @@ class RunOptions:
         online_planning: the replan/reconnect planner settings.
         wait_for_enter: called at a wait without a confirm left in the trace; returns when
             the operator pressed ENTER (``--interactive``); ``None``: the run ends ``stalled``.
+        confirm_after: an emulated operator who confirms every wait this long after it
+            starts [s] (the trace's confirm events are then not used); ``None``: the k-th
+            confirm of the trace ends the k-th wait (at once if it came before the wait).
     """
 
     rate: float = 100.0
@@ -57,6 +60,7 @@ class RunOptions:
     behaviors: dict[str, str] = field(default_factory=dict)
     online_planning: OnlinePlanning = field(default_factory=OnlinePlanning)
     wait_for_enter: Callable[[str], None] | None = None
+    confirm_after: float | None = None
 
     def __post_init__(self) -> None:
         if not 1.0 <= self.rate <= 10_000.0:
@@ -77,7 +81,12 @@ class RunContext:
     online_planning: OnlinePlanning
     recorder: RunRecorder | None
     reading: SensorReading
+    noise_allowance: float = 0.005
+    """How much closer than a detour's inflation the sensed human may seem before it counts as
+    a virtual collision [m]: the sensor noise moves the capsules' ends."""
     plan_latencies: list[tuple[str, float]] = field(default_factory=list)
+    detours: list[tuple[str, Any, float, FloatArray]] = field(default_factory=list)
+    """(segment id, capsules sensed at planning, inflation kept [m], new path q) per detour."""
     cycle_times: list[float] = field(default_factory=list)
     events: list[dict[str, Any]] = field(default_factory=list)
 
@@ -197,6 +206,8 @@ def run_plan(
     """
     options = options or RunOptions()
     check_overrides(plan, options.behaviors)
+    if any(k in ("replan", "reconnect") for s in plan.segments for k in s.behavior.controllers):
+        warm_up()
     step = 1.0 / options.rate
     static = [
         ObstacleShape(o.name, o.kind, tuple(o.dims), tuple(o.translation), tuple(o.quaternion))  # type: ignore[arg-type]
@@ -213,6 +224,7 @@ def run_plan(
         online_planning=options.online_planning,
         recorder=recorder,
         reading=sensor.read(0.0),
+        noise_allowance=0.005 + 2.0 * getattr(getattr(sensor, "options", None), "noise", 0.0),
     )
     nominal = sum(s.nominal_duration for s in plan.segments)
     max_time = options.max_time if options.max_time is not None else 10 * nominal + 60.0
@@ -285,7 +297,10 @@ def run_plan(
                     context.emit("failsafe", t, current.segment.id, reason=cause)
                     current.enter_failsafe(t)
             if current.is_wait and not current.confirmed and failsafe_reason is None:
-                if pending_confirms and pending_confirms[0] <= t:
+                if options.confirm_after is not None:
+                    if t >= segment_start + options.confirm_after - 1e-9:
+                        current.confirm(t)
+                elif pending_confirms and pending_confirms[0] <= t:
                     pending_confirms.pop(0)
                     current.confirm(t)
                 elif not pending_confirms:
@@ -353,6 +368,7 @@ def run_plan(
         "seed": options.seed,
         "plan": {"task": plan.task.name, "sha256": plan.content_sha256, "seed": plan.seed},
         "behavior_overrides": options.behaviors,
+        "confirm_after": options.confirm_after,
         "segments": summaries,
         "replans": len(latencies),
         "replan_latency_ms_max": round(max(latencies) * 1000, 3) if latencies else None,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -9,7 +10,13 @@ from typing import NamedTuple
 import numpy as np
 
 from paci_cli.kin.collision import CapsuleSet, CollisionWorld, ObstacleShape, inflated_obstacles
-from paci_cli.kin.planning import NoPathFound, PlannerOptions, densify, plan_joint_path
+from paci_cli.kin.planning import (
+    NoPathFound,
+    PlannerOptions,
+    densify,
+    padded_check,
+    plan_joint_path,
+)
 from paci_cli.kin.retime import RetimeFailed, RetimeOptions, retime_path
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.run.follower import Reference
@@ -34,16 +41,29 @@ class OnlinePlanning:
 
 
 class Detour(NamedTuple):
-    """A planned way around: the new reference, the inflation it keeps [m], latency [s]."""
+    """A planned way around.
+
+    Attributes:
+        reference: the new trajectory; inflation: the clearance it keeps [m];
+        latency: planning and retiming time [s]; validity_checks: configurations checked;
+        rejoin_time: when it is back on the original path [s] (inf for a replan).
+    """
 
     reference: Reference
     inflation: float
     latency: float
     validity_checks: int
+    rejoin_time: float
 
 
 class AroundFailed(Exception):
     """No way around was found (the reason is the message)."""
+
+
+def warm_up() -> None:
+    """Import the planning libraries now, so that the first replan's latency is its own."""
+    import ompl.geometric  # noqa: F401
+    import toppra  # noqa: F401
 
 
 def effective_inflation(inflation: float, clearance: float) -> float:
@@ -113,7 +133,7 @@ def plan_around(
     )
     try:
         result = plan_joint_path(
-            lambda q: not world.in_collision(q), start, goal, robot.lower, robot.upper, planner
+            padded_check(world, start, goal), start, goal, robot.lower, robot.upper, planner
         )
     except NoPathFound as exc:
         raise AroundFailed(str(exc)) from None
@@ -127,7 +147,11 @@ def plan_around(
     except RetimeFailed as exc:
         raise AroundFailed(str(exc)) from None
     reference = Reference(sampled.t, sampled.q, sampled.qd, sampled.qdd)
-    return Detour(reference, inflation, time.perf_counter() - began, result.validity_checks)
+    rejoin = math.inf
+    if tail is not None and len(tail) > 1:
+        k = int(np.argmin(np.linalg.norm(sampled.q - goal, axis=1)))
+        rejoin = float(sampled.t[k])
+    return Detour(reference, inflation, time.perf_counter() - began, result.validity_checks, rejoin)
 
 
 def first_clear_index(

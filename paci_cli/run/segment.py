@@ -32,6 +32,10 @@ SWITCH_MARGIN = 0.02
 MIN_DISTANCE = 1e-3
 """Distances below this [m] count as this in the cost's C_dist / distance term."""
 
+FAILURE_PENALTY = 1.0
+"""Added to a controller's base cost for each of its failed planning attempts in a segment,
+so that the next cheapest way (e.g. replan after reconnect failed) gets its turn."""
+
 
 class Distances(NamedTuple):
     """A segment's distances [m]: reaction t, inflation R, emergency, alert."""
@@ -117,6 +121,7 @@ class SegmentRun:
             (name, behavior.costs[name].base, behavior.costs[name].dist, behavior.costs[name].delay)
             for name in behavior.controllers
         ]
+        self.failures: dict[str, int] = {}
         self.obstacle_stopped = False
         self.on_original = True
         self.failsafe = False
@@ -179,9 +184,13 @@ class SegmentRun:
             )
         except AroundFailed as exc:
             self.stats.failed_plans += 1
+            self.failures[kind] = self.failures.get(kind, 0) + 1
             self.emit(kind, situation.t, ok=False, reason=str(exc))
             return None
         run.plan_latencies.append((kind, detour.latency))
+        run.detours.append(
+            (self.segment.id, reading.capsules, detour.inflation, detour.reference.q)
+        )
         if reconnect:
             self.stats.reconnects += 1
         else:
@@ -208,8 +217,10 @@ class SegmentRun:
     # -- the cycle -------------------------------------------------------------------------
     def _evaluate(self, distance: float, delay: float) -> dict[str, float]:
         inverse = 0.0 if math.isinf(distance) else 1.0 / max(distance, MIN_DISTANCE)
+        failures = self.failures
         self.costs = {
-            name: base + dist * inverse + slope * delay for name, base, dist, slope in self._terms
+            name: base + FAILURE_PENALTY * failures.get(name, 0) + dist * inverse + slope * delay
+            for name, base, dist, slope in self._terms
         }
         return self.costs
 
@@ -234,6 +245,8 @@ class SegmentRun:
         active = self.active_name
         best = min(self.costs, key=lambda k: self.costs[k])
         if best == active or t - self.active_since < SWITCH_DWELL:
+            return
+        if self.controllers[active].committed:  # following its own detour: let it finish
             return
         current = self.costs[active]
         if self.costs[best] >= current - (SWITCH_MARGIN * abs(current) + 0.01):

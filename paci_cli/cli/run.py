@@ -1,0 +1,98 @@
+"""``paci run PLAN --human TRACE --out DIR``: the online module."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from paci_cli.cli.boundary import boundary
+
+
+def _behaviors(values: list[str]) -> dict[str, str]:
+    out = {}
+    for value in values:
+        segment, sep, kind = value.partition("=")
+        if not sep or not segment or not kind:
+            raise typer.BadParameter(f"expected SEGMENT=BEHAVIOR, got {value!r}")
+        out[segment] = kind
+    return out
+
+
+@boundary
+def run(
+    plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
+    human: Annotated[Path, typer.Option("--human", help="Human trace (CSV).", show_default=False)],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Run directory to write.")],
+    rate: Annotated[float, typer.Option(help="Control rate [Hz].", min=1, max=10000)] = 100.0,
+    sensor_rate: Annotated[float, typer.Option(help="Sensor rate [Hz].", min=0.1)] = 5.0,
+    sensor_noise: Annotated[float, typer.Option(help="Uniform noise ± [m].", min=0)] = 0.01,
+    sensor_latency: Annotated[float, typer.Option(help="Sensor latency [s].", min=0)] = 0.0,
+    stale_after: Annotated[
+        float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
+    ] = None,
+    seed: Annotated[int, typer.Option(help="Seed of the sensor noise and online planners.")] = 0,
+    backend: Annotated[str, typer.Option(help="Robot backend.")] = "sim",
+    behavior: Annotated[
+        list[str] | None,
+        typer.Option("--behavior", help="SEGMENT=BEHAVIOR: run a segment with another behaviour."),
+    ] = None,
+    max_time: Annotated[
+        float | None, typer.Option(help="End the run after this simulated time [s].", min=0.1)
+    ] = None,
+    interactive: Annotated[
+        bool, typer.Option(help="Waits without a confirm in the trace wait for ENTER.")
+    ] = False,
+    confirm_after: Annotated[
+        float | None,
+        typer.Option(
+            help="Emulated operator: confirm each wait this long after it starts [s].", min=0
+        ),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
+) -> None:
+    """Execute a plan against a human trace; write summary.json, events.jsonl, telemetry.csv."""
+    from paci_cli.api import run_plan_files
+    from paci_cli.backends import BACKENDS
+    from paci_cli.cli.render import print_run_table
+    from paci_cli.errors import Diagnostic, UserError
+    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.run.loop import RunOptions
+
+    if backend not in BACKENDS:
+        raise UserError(
+            f"unknown backend {backend!r}",
+            [
+                Diagnostic(
+                    "--backend", 0, 0, "run-option", f"backends: {', '.join(BACKENDS.kinds())}"
+                )
+            ],
+        )
+
+    def enter(message: str) -> None:
+        input(f"[wait] {message} — press ENTER to continue ")
+
+    options = RunOptions(
+        rate=rate,
+        seed=seed,
+        max_time=max_time,
+        behaviors=_behaviors(behavior or []),
+        wait_for_enter=enter if interactive else None,
+        confirm_after=confirm_after,
+    )
+    sensor = SensorOptions(
+        rate=sensor_rate,
+        noise=sensor_noise,
+        latency=sensor_latency,
+        stale_after=stale_after,
+        seed=seed,
+    )
+    result = run_plan_files(plan, human, out, options, sensor)
+    if not quiet:
+        print_run_table(result.summary)
+        print(
+            f"{out}: {result.status}"
+            + (f" ({result.summary['reason']})" if result.summary["reason"] else "")
+        )
+    raise typer.Exit(result.exit_code)

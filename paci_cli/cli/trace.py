@@ -1,0 +1,49 @@
+"""``paci trace PLAN -o TRACE.csv``: synthesise a human trace for a plan."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from paci_cli.cli.boundary import boundary
+
+
+@boundary
+def trace(
+    plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Trace file to write (CSV).")],
+    segment: Annotated[
+        str | None, typer.Option(help="Segment whose path the forearm obstructs.")
+    ] = None,
+    at: Annotated[float, typer.Option(help="Where along that path (0..1).", min=0, max=1)] = 0.5,
+    start: Annotated[
+        float, typer.Option(help="Arrival after the segment's nominal start [s].")
+    ] = 0.5,
+    duration: Annotated[float, typer.Option(help="How long the forearm stays [s].", min=0)] = 3.0,
+    approach: Annotated[
+        float, typer.Option(help="Reach-in and withdraw time [s].", min=0.01)
+    ] = 0.5,
+    confirm_after: Annotated[
+        float, typer.Option(help="Operator confirms this long after a wait starts [s].", min=0)
+    ] = 2.0,
+    rate: Annotated[float, typer.Option(help="Rows per second per part [Hz].", min=0.5)] = 10.0,
+    jitter: Annotated[
+        float, typer.Option(help="Uniform jitter ± on the forearm [m].", min=0)
+    ] = 0.0,
+    seed: Annotated[int, typer.Option(help="Seed of the jitter.")] = 0,
+) -> None:
+    """Write a trace: static torso, a forearm (optionally across a segment), confirms."""
+    from paci_cli.api import synthesize_trace
+    from paci_cli.human.synth import Obstruction
+
+    obstruction = (
+        Obstruction(segment, at=at, start=start, duration=duration, approach=approach)
+        if segment is not None
+        else None
+    )
+    rows = synthesize_trace(
+        plan, out, obstruction, confirm_after=confirm_after, rate=rate, jitter=jitter, seed=seed
+    )
+    print(f"wrote {out}: {rows} rows")
