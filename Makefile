@@ -6,19 +6,38 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 EXAMPLES := examples/customization_a.yaml examples/customization_b.yaml
 
-.PHONY: demo test lint typecheck unit bench schemas goldens lock clean
+.PHONY: demo test lint typecheck unit bench schemas goldens traces lock clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[dev]'
 	touch $(STAMP)
 
-## demo: create the environment, validate both examples, compile them and print the tables
+PAPER_CASES := --confirm-after 2 --quiet
+
+## demo: create the environment; validate and compile both examples; run the paper's three
+## interaction cases (and case 3 waiting, for comparison) and print them side by side
 demo: $(STAMP)
 	$(BIN)/paci validate --table $(EXAMPLES)
 	mkdir -p out
 	$(BIN)/paci compile examples/customization_a.yaml -o out/customization_a.plan.json
 	$(BIN)/paci compile examples/customization_b.yaml -o out/customization_b.plan.json
+	for c in 1 2 3; do \
+	  $(BIN)/paci run out/customization_a.plan.json --human examples/traces/case$$c.csv \
+	    --out out/case$$c $(PAPER_CASES) || exit $$?; done
+	$(BIN)/paci run out/customization_a.plan.json --human examples/traces/case3.csv \
+	  --out out/case3-waiting --behavior transfer-A-C=unlimited_time_stop $(PAPER_CASES)
+	$(BIN)/paci compare out/case1 out/case2 out/case3 out/case3-waiting
+
+## traces: regenerate examples/traces (the paper's interaction cases) from customization A
+traces: $(STAMP)
+	mkdir -p out
+	$(BIN)/paci compile examples/customization_a.yaml -o out/customization_a.plan.json --quiet
+	$(BIN)/paci trace out/customization_a.plan.json -o examples/traces/case1.csv
+	$(BIN)/paci trace out/customization_a.plan.json -o examples/traces/case2.csv \
+	  --segment transfer-A-C --at 0.5 --start 0.5 --duration 2.5
+	$(BIN)/paci trace out/customization_a.plan.json -o examples/traces/case3.csv \
+	  --segment transfer-A-C --at 0.5 --start 0.5 --duration 15
 
 ## test: lint, type checks and the whole test suite
 test: lint typecheck unit
@@ -52,4 +71,4 @@ lock: $(STAMP)
 	 $(BIN)/python -m pip freeze --exclude-editable --disable-pip-version-check) > constraints.txt
 
 clean:
-	rm -rf $(VENV) .mypy_cache .pytest_cache .ruff_cache
+	rm -rf $(VENV) .mypy_cache .pytest_cache .ruff_cache out

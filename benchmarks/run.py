@@ -152,6 +152,96 @@ def bench_compile_cli(repeats: int) -> dict[str, object]:
         return {"cold_cli_customization_a": {**_wall(cmd, repeats), "goal_s": 2.0}}
 
 
+def bench_run(repeats: int) -> dict[str, object]:
+    import tempfile
+
+    from paci_cli.api import compile_task, robot_for_plan
+    from paci_cli.backends.sim import SimBackend
+    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
+    from paci_cli.human.synth import Obstruction, synthesize
+    from paci_cli.human.trace import load_trace, write_trace
+    from paci_cli.kin.collision import DistanceQuery
+    from paci_cli.plan.model import CostRef
+    from paci_cli.run.loop import RunOptions, run_plan
+    from paci_cli.run.recorder import RunRecorder
+
+    tmp = Path(tempfile.mkdtemp())
+    plan = compile_task(EXAMPLE, tmp / "a.plan.json")
+    robot = robot_for_plan(plan, "plan")
+    trace_path = ROOT / "examples" / "traces" / "case3.csv"
+    trace = load_trace(trace_path)
+    options = RunOptions(confirm_after=2.0)
+
+    def once(record: bool):
+        recorder = RunRecorder(tmp / "run", robot.joint_names) if record else None
+        began = time.perf_counter()
+        result = run_plan(
+            plan,
+            robot,
+            EmulatedSensor(trace),
+            trace.estops(),
+            trace.confirms(),
+            SimBackend(),
+            options,
+            recorder,
+        )
+        return result, time.perf_counter() - began
+
+    once(False)
+    runs = {record: [once(record) for _ in range(max(3, repeats))] for record in (True, False)}
+    out: dict[str, object] = {}
+    for record, label in ((True, "with_run_directory"), (False, "without_recording")):
+        best_result, best_wall = min(runs[record], key=lambda r: r[1])
+        out[f"case3_sim_over_wall_{label}"] = best_result.summary["total_time"] / best_wall
+    result = runs[True][0][0]
+    planned = set(result.context.planned_cycles)
+    cycles = [t * 1e6 for i, t in enumerate(result.context.cycle_times) if i not in planned]
+    out["case3_sim_over_wall_goal"] = 500.0
+    out["cycle_us_outside_replans"] = {
+        "p50": float(np.percentile(cycles, 50)),
+        "p99": float(np.percentile(cycles, 99)),
+        "goal_p99": 100.0,
+        "cycles": len(cycles),
+    }
+    # online planning latency: long obstructions of segment 5 at several places and seeds,
+    # with the default costs (reconnect) and with replan made the cheaper way around
+    latencies: dict[str, list[float]] = {"reconnect": [], "replan": []}
+    replan_first = plan.model_copy(deep=True)
+    segment = next(s for s in replan_first.segments if s.id == "transfer-A-C")
+    segment.behavior.costs["replan"] = CostRef(base=2.5, dist=0.15, delay=0.0)
+    for seed in range(10):
+        at = 0.3 + 0.04 * seed
+        rows = synthesize(plan, robot, Obstruction("transfer-A-C", at=at, start=0.5, duration=15.0))
+        write_trace(tmp / "long.csv", rows)
+        long = load_trace(tmp / "long.csv")
+        for subject in (plan, replan_first):
+            result = run_plan(
+                subject,
+                robot,
+                EmulatedSensor(long, SensorOptions(seed=seed)),
+                [],
+                long.confirms(),
+                SimBackend(),
+                RunOptions(confirm_after=2.0, seed=seed),
+            )
+            for kind, latency in result.context.plan_latencies:
+                latencies[kind].append(latency * 1e3)
+    for kind, values in latencies.items():
+        out[f"{kind}_latency_ms"] = {
+            "p50": float(np.percentile(values, 50)) if values else None,
+            "p95": float(np.percentile(values, 95)) if values else None,
+            "count": len(values),
+            "goal_p95": 15.0,
+        }
+    query = DistanceQuery(robot, 0.026)
+    reading = EmulatedSensor(trace).read(10.0)
+    query.set_capsules(reading.capsules)
+    home = np.array(plan.robot.home)
+    out["separation_query_us"] = _per_call_us(lambda: query.distance(home), 5000)
+    out["separation_query_parts"] = len(reading.names)
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
@@ -165,6 +255,7 @@ def main() -> None:
         },
         "foundation": {**bench_cli(args.repeats), "kinematics": bench_kinematics()},
         "compile": {**bench_compile(args.repeats), **bench_compile_cli(args.repeats)},
+        "run": bench_run(args.repeats),
     }
     from paci_cli.io import atomic_write_text
 

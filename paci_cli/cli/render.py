@@ -159,3 +159,37 @@ def print_comparison(
                 f"(nominal {s['nominal_duration']:.2f} s), {s['stops']} stop(s), "
                 f"stopped {s['stopped_time']:.2f} s, {switches}"
             )
+
+
+class LiveRunView:
+    """A terminal view of a running run: segment, controller, separation, costs (10 Hz)."""
+
+    def __init__(self, console: Console) -> None:
+        from rich.live import Live
+
+        self.live = Live(console=console, transient=True, refresh_per_second=10)
+        self.last = 0.0
+
+    def __enter__(self) -> LiveRunView:
+        self.live.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.live.__exit__(None, None, None)
+
+    def update(self, t: float, segment: object, distance: float) -> None:
+        """Redraw at most every 0.1 s of wall time."""
+        import math
+        import time
+
+        now = time.perf_counter()
+        if now - self.last < 0.1:
+            return
+        self.last = now
+        seg = segment  # a paci_cli.run.segment.SegmentRun
+        costs = ", ".join(f"{k} {v:.2f}" for k, v in seg.costs.items())  # type: ignore[attr-defined]
+        sep = "-" if math.isinf(distance) else f"{distance:.3f} m"
+        self.live.update(
+            f"t {t:7.2f} s  segment {seg.segment.id}  controller {seg.active_name}  "  # type: ignore[attr-defined]
+            f"separation {sep}  costs: {costs}"
+        )

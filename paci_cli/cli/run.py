@@ -88,7 +88,16 @@ def run(
         stale_after=stale_after,
         seed=seed,
     )
-    result = run_plan_files(plan, human, out, options, sensor)
+    from rich.console import Console
+
+    console = Console(stderr=True)
+    if quiet or not console.is_terminal:
+        result = run_plan_files(plan, human, out, options, sensor)
+    else:
+        from paci_cli.cli.render import LiveRunView
+
+        with LiveRunView(console) as view:
+            result = run_plan_files(plan, human, out, options, sensor, on_cycle=view.update)
     if not quiet:
         print_run_table(result.summary)
         print(

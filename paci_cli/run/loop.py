@@ -88,6 +88,10 @@ class RunContext:
     detours: list[tuple[str, Any, float, FloatArray]] = field(default_factory=list)
     """(segment id, capsules sensed at planning, inflation kept [m], new path q) per detour."""
     cycle_times: list[float] = field(default_factory=list)
+    """Wall time of every control cycle [s]."""
+    planned_cycles: list[int] = field(default_factory=list)
+    """Indices of the cycles in which an online plan was computed."""
+    cycle: int = 0
     events: list[dict[str, Any]] = field(default_factory=list)
 
     def emit(self, kind: str, t: float, segment: str, **fields: Any) -> None:
@@ -329,6 +333,7 @@ def run_plan(
             if on_cycle is not None:
                 on_cycle(t, current, distance)
             k += 1
+            context.cycle = k
             if failsafe_reason is not None and current.follower.stopped:
                 backend.stop()
                 status, reason = "failsafe", failsafe_reason

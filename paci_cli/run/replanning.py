@@ -33,11 +33,14 @@ class OnlinePlanning:
         planner: OMPL planner name.
         time_limit: budget per attempt [s].
         shortcut_tries: random shortcuts after string pulling.
+        gridpoints_per_rad: TOPP-RA gridpoints per radian (the result is checked densely and
+            slowed down where needed, so fewer gridpoints cost time, never the limits).
     """
 
     planner: str = "RRTConnect"
     time_limit: float = 0.05
-    shortcut_tries: int = 20
+    shortcut_tries: int = 8
+    gridpoints_per_rad: float = 50.0
 
 
 class Detour(NamedTuple):
@@ -142,7 +145,10 @@ def plan_around(
         path = np.concatenate([path, densify(tail, 0.05)[1:]])
     try:
         sampled = retime_path(
-            densify(path, 0.05), velocity_limits, acceleration_limits, RetimeOptions(step=step)
+            densify(path, 0.05),
+            velocity_limits,
+            acceleration_limits,
+            RetimeOptions(step=step, gridpoints_per_rad=options.gridpoints_per_rad),
         )
     except RetimeFailed as exc:
         raise AroundFailed(str(exc)) from None

@@ -183,11 +183,13 @@ class SegmentRun:
                 run.online_planning,
             )
         except AroundFailed as exc:
+            run.planned_cycles.append(run.cycle)
             self.stats.failed_plans += 1
             self.failures[kind] = self.failures.get(kind, 0) + 1
             self.emit(kind, situation.t, ok=False, reason=str(exc))
             return None
         run.plan_latencies.append((kind, detour.latency))
+        run.planned_cycles.append(run.cycle)
         run.detours.append(
             (self.segment.id, reading.capsules, detour.inflation, detour.reference.q)
         )
