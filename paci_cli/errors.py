@@ -58,6 +58,7 @@ CODES: dict[str, str] = {
     "trace-value": "a trace value that is not a finite number, or a radius <= 0",
     "trace-order": "trace times that go back",
     "trace-event": "an unknown trace event",
+    "trace-part": "a body part that first appears after the trace's first time stamp",
     "run-option": "a run option that does not fit the plan (segment, behaviour, rate)",
 }
 

@@ -88,7 +88,8 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
     """Read and validate a trace file.
 
     Checks: the header; the column count of every row; finite numbers; non-decreasing times;
-    radius > 0; events known and without geometry; geometry rows with a part name.
+    radius > 0; events known and without geometry; geometry rows with a part name; every part
+    present at the first time stamp (no unknown part mid-file).
 
     Raises:
         TraceFileError: with every problem found (up to MAX_PROBLEMS).
@@ -107,6 +108,7 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
     parts: dict[str, PartTrack] = {}
     events: list[TraceEvent] = []
     last_time = -math.inf
+    first_time: float | None = None
     header_seen = False
     try:
         for line, row in _rows(path):
@@ -197,6 +199,19 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
             if values[6] <= 0:
                 problem(line, _col("radius"), "trace-value", f"radius {values[6]:g} m must be > 0")
                 continue
+            if part not in parts:
+                if first_time is None:
+                    first_time = t
+                elif t > first_time:
+                    problem(
+                        line,
+                        _col("part"),
+                        "trace-part",
+                        f"part {part!r} first appears at {t:g} s, after the first time stamp",
+                        "list every body part at the first time stamp (a part keeps its last "
+                        "pose, so a part may stand far away until it matters)",
+                    )
+                    continue
             track = parts.setdefault(part, PartTrack(part))
             track.times.append(t)
             track.starts.append((values[0], values[1], values[2]))

@@ -359,6 +359,19 @@ def run_plan(
     except KeyboardInterrupt:
         status, reason = "interrupted", "interrupted by the user (Ctrl-C)"
         backend.stop()
+    except Exception as exc:  # an internal error: the fail-safe ends the run
+        import traceback
+
+        status = "failsafe"
+        reason = f"internal error: {type(exc).__name__}: {exc}"
+        context.emit(
+            "failsafe",
+            k * step,
+            current.segment.id,
+            reason=reason,
+            traceback=traceback.format_exc(),
+        )
+        backend.stop()
     end_time = k * step
     if status != "completed" and (not summaries or summaries[-1]["id"] != current.segment.id):
         summaries.append(_segment_summary(current, segment_start, end_time))

@@ -64,6 +64,10 @@ def test_a_good_trace_loads_parts_and_events(tmp_path):
             "t.csv:2:1: error[trace-value]: time: 'x' is not a number",
         ),
         ("", "t.csv:1:1: error[trace-header]: the file is empty"),
+        (
+            HEADER + "0.0,torso,0.8,0,0,0.8,0,0.6,0.18,\n1.0,head,0.8,0,0.9,0.8,0,0.9,0.1,\n",
+            "t.csv:3:2: error[trace-part]: part 'head' first appears at 1 s",
+        ),
     ],
 )
 def test_malformed_traces_give_located_errors(tmp_path, monkeypatch, body, expected):
@@ -120,3 +124,22 @@ def test_run_refuses_a_bad_trace_with_exit_1(tmp_path):
     assert result.exit_code == 1
     assert "bad.csv:2:9: error[trace-value]" in result.output
     assert not (tmp_path / "r" / "summary.json").exists()
+
+
+def test_run_refuses_a_modified_plan_with_exit_1(tmp_path):
+    import json
+
+    from paci_cli.api import compile_task
+    from tests.conftest import CORPUS
+
+    plan = tmp_path / "p.json"
+    compile_task(CORPUS / "valid" / "minimal.yaml", plan)
+    data = json.loads(plan.read_text())
+    data["segments"][0]["behavior"]["reaction_distance"] = 0.01
+    plan.write_text(json.dumps(data))
+    trace = write(tmp_path, "t.csv", GOOD)
+    result = CliRunner().invoke(
+        app, ["run", str(plan), "--human", str(trace), "--out", str(tmp_path / "r")]
+    )
+    assert result.exit_code == 1
+    assert "modified after compiling" in result.output

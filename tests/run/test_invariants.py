@@ -181,3 +181,33 @@ def test_the_long_obstruction_is_gone_around_with_the_clearance_kept(tmp_path):
     for _, capsules, inflation, path in result.context.detours:
         query.set_capsules(capsules)
         assert min(query.distance(q) for q in path) >= inflation - 0.005
+
+
+class BrokenBackend(RecordingBackend):
+    """A backend whose command path fails after a while (an internal error)."""
+
+    def write_command(self, q, qd):
+        if len(self.log) > 300:
+            raise RuntimeError("link lost")
+        super().write_command(q, qd)
+
+
+def test_an_internal_error_ends_the_run_in_fail_safe(tmp_path):
+    from paci_cli.human.sensor import EmulatedSensor
+    from paci_cli.human.synth import synthesize
+    from paci_cli.human.trace import load_trace, write_trace
+
+    plan_a, robot_a = example_plan()
+    write_trace(tmp_path / "t.csv", synthesize(plan_a, robot_a))
+    trace = load_trace(tmp_path / "t.csv")
+    result = run_plan(
+        plan_a,
+        robot_a,
+        EmulatedSensor(trace),
+        [],
+        trace.confirms(),
+        BrokenBackend(),
+        RunOptions(confirm_after=2.0),
+    )
+    assert result.status == "failsafe" and result.exit_code == 4
+    assert "internal error: RuntimeError: link lost" in result.summary["reason"]
