@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from paci_cli.errors import Diagnostic, TaskFileError, sort_diagnostics
+from paci_cli.errors import Diagnostic, TaskFileError, UserError, sort_diagnostics
 from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
@@ -221,3 +221,153 @@ def synthesize_trace(plan_path: Path, out: Path, obstruction: Any = None, **sett
     rows = synthesize(plan, robot, obstruction, **settings)
     write_trace(out, rows)
     return len(rows)
+
+
+@dataclass
+class SweepResult:
+    """The outcome of a sweep: the summary per grid point and the files written."""
+
+    summary: list[dict[str, Any]]
+    files: list[Path]
+    executed: int
+    skipped: int
+    separation: dict[str, float]
+
+
+def run_sweep(
+    plan_path: Path,
+    segments: list[str],
+    grid: list[str],
+    out: Path,
+    repeats: int = 20,
+    seed: int = 0,
+    human: Path | None = None,
+    obstruction: Any = None,
+    resume: bool = False,
+    executor: Any = None,
+    sensor_rate: float = 5.0,
+    sensor_noise: float = 0.01,
+    sensor_latency: float = 0.0,
+    rate: float = 100.0,
+    confirm_after: float = 2.0,
+    separation: Any = None,
+    on_row: Callable[[dict[str, Any], int, int], None] | None = None,
+) -> SweepResult:
+    """Run a parameter study (see :mod:`paci_cli.sweep`) and write results, summary, plot.
+
+    Rows are appended to ``out/results.csv`` as executions finish; with ``resume`` finished
+    (point, repeat) pairs are skipped. Interrupted (KeyboardInterrupt), it keeps every finished
+    row, writes the summary of what is done, and re-raises.
+
+    Raises:
+        UserError: bad grid, segments, or a grid point with d <= 0.
+    """
+    from paci_cli.sweep.execution import (
+        ROW_COLUMNS,
+        Job,
+        Scenario,
+        at_point,
+        job_seed,
+        subplan,
+        tcp_speed_profile,
+    )
+    from paci_cli.sweep.executors import InProcess
+    from paci_cli.sweep.grid import Grid, distances_of, parse_axis
+    from paci_cli.sweep.plot import plot_sweep
+    from paci_cli.sweep.results import ResultsFile, read_rows, summarize, write_summary
+    from paci_cli.sweep.separation import SeparationParameters, protective_distance
+
+    if repeats < 1:
+        raise UserError(
+            "repeats", [Diagnostic("--repeats", 0, 0, "sweep-grid", "--repeats must be >= 1")]
+        )
+    plan = read_plan(plan_path, str(plan_path))
+    robot = robot_for_plan(plan, str(plan_path))
+    part = subplan(plan, tuple(segments))
+    axes = Grid([parse_axis(g) for g in grid])
+    points = axes.points()
+    for values in points:
+        at_point(part, values)  # refuses d <= 0 before anything runs
+    speed, stop_time = tcp_speed_profile(part, robot)
+    sp = protective_distance(
+        separation or SeparationParameters(),
+        speed,
+        stop_time,
+        sensor_rate,
+        sensor_latency,
+        sensor_noise,
+        rate,
+    )
+    b = part.segments[0].behavior
+    base = {
+        "reaction": b.reaction_distance,
+        "inflation": b.inflation_radius,
+        "emergency": b.emergency_distance,
+        "alert": b.alert_distance,
+    }
+    extra = {}
+    for index, values in enumerate(points):
+        t = distances_of(values, base)["reaction"]
+        extra[index] = {"t": round(t, 6), "s_p": round(sp.total, 4), "below_sp": t < sp.total}
+    scenario = Scenario(
+        plan=str(plan_path.resolve()),
+        segments=tuple(segments),
+        trace=str(human.resolve()) if human is not None else None,
+        obstruction=obstruction,
+        sensor_rate=sensor_rate,
+        sensor_noise=sensor_noise,
+        sensor_latency=sensor_latency,
+        rate=rate,
+        confirm_after=confirm_after,
+    )
+    out.mkdir(parents=True, exist_ok=True)
+    columns = ["point", "repeat", "seed", *axes.names, *ROW_COLUMNS[3:]]
+    results = ResultsFile(out / "results.csv", columns, resume)
+    jobs = [
+        Job(scenario, index, values, repeat, job_seed(seed, index, repeat))
+        for index, values in enumerate(points)
+        for repeat in range(repeats)
+        if (index, repeat) not in results.done
+    ]
+    skipped = len(points) * repeats - len(jobs)
+    total = len(jobs)
+    count = [0]
+
+    def record(row: dict[str, Any]) -> None:
+        results.append(row)
+        count[0] += 1
+        if on_row is not None:
+            on_row(row, count[0], total)
+
+    def finish() -> list[Path]:
+        results.close()
+        rows = read_rows(out / "results.csv")
+        summary = summarize(rows, axes.names, extra)
+        write_summary(out / "summary.csv", summary)
+        files = [out / "results.csv", out / "summary.csv"]
+        if summary:
+            files += plot_sweep(
+                summary, out / "execution_time", f"{plan.task.name}: {', '.join(segments)}"
+            )
+        return files
+
+    try:
+        (executor or InProcess()).run(jobs, record)
+    except KeyboardInterrupt:
+        finish()
+        raise
+    files = finish()
+    summary = summarize(read_rows(out / "results.csv"), axes.names, extra)
+    terms = {
+        "s_p": sp.total,
+        "human": sp.human,
+        "robot_reaction": sp.robot_reaction,
+        "robot_stopping": sp.robot_stopping,
+        "intrusion": sp.intrusion,
+        "sensor": sp.sensor,
+        "robot_position": sp.robot_position,
+        "reaction_time": sp.reaction_time,
+        "stopping_time": sp.stopping_time,
+        "robot_speed": sp.robot_speed,
+    }
+    return SweepResult(summary, files, count[0], skipped, terms)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import typer
 
 from paci_cli import __version__
-from paci_cli.cli import compare, compile, kinds, plan, run, schema, trace, validate
+from paci_cli.cli import compare, compile, kinds, plan, run, schema, sweep, trace, validate
 
 app = typer.Typer(
     name="paci",
@@ -36,6 +36,7 @@ app.command()(compile.compile)
 app.command()(trace.trace)
 app.command()(run.run)
 app.command()(compare.compare)
+app.command()(sweep.sweep)
 app.add_typer(plan.app, name="plan")
 app.command()(schema.schema)
 app.command()(kinds.kinds)

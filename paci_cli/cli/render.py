@@ -193,3 +193,37 @@ class LiveRunView:
             f"t {t:7.2f} s  segment {seg.segment.id}  controller {seg.active_name}  "  # type: ignore[attr-defined]
             f"separation {sep}  costs: {costs}"
         )
+
+
+def print_sweep_table(summary: list[dict[str, object]], console: Console | None = None) -> None:
+    """One row per grid point: parameters, executions, mean ± 95 % interval, the S_p flag."""
+    console = _console(console)
+    if not summary:
+        console.print("no executions")
+        return
+    fixed = {
+        "point",
+        "executions",
+        "completed",
+        "mean_time",
+        "std_time",
+        "ci95_low",
+        "ci95_high",
+        "t",
+        "s_p",
+        "below_sp",
+    }
+    params = [k for k in summary[0] if k not in fixed]
+    table = Table(title="execution time per grid point [s]", title_justify="left")
+    for column in (*params, "t", "done", "mean", "95 % interval", "t < S_p"):
+        table.add_column(column, justify="right")
+    for row in summary:
+        table.add_row(
+            *(f"{row[p]:g}" for p in params),
+            f"{row['t']:g}",
+            f"{row['completed']}/{row['executions']}",
+            f"{row['mean_time']:.2f}",
+            f"{row['ci95_low']:.2f}-{row['ci95_high']:.2f}",
+            "yes" if row["below_sp"] else "",
+        )
+    console.print(table)

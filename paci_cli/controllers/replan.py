@@ -6,7 +6,7 @@ from typing import ClassVar
 
 from paci_cli.controllers.base import Controller, Situation
 
-RETRY_AFTER = 0.5
+RETRY_AFTER = 2.0
 """Wait this long [s] after a failed attempt, or a virtual collision, before planning again."""
 
 
@@ -20,7 +20,8 @@ class Replan(Controller):
         """Stop first; plan once at rest."""
         super().initialise(now)
         self.state = "stopping"
-        self.next_attempt = now
+        # a controller that failed keeps its retry time when it is activated again
+        self.next_attempt = max(now, getattr(self, "next_attempt", now))
         self.inflation = self.segment.distances.inflation
         self.rejoin_time = float("inf")
 

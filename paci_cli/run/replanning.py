@@ -38,7 +38,7 @@ class OnlinePlanning:
     """
 
     planner: str = "RRTConnect"
-    time_limit: float = 0.05
+    time_limit: float = 0.01
     shortcut_tries: int = 8
     gridpoints_per_rad: float = 50.0
 

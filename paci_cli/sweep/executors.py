@@ -1,0 +1,99 @@
+"""Where a sweep's executions run: this process, a local process pool, or a Dask cluster."""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Any, Protocol
+
+from paci_cli.sweep.execution import Job, execute
+
+RowCallback = Callable[[dict[str, Any]], None]
+
+
+class Executor(Protocol):
+    """Runs jobs and calls ``on_row`` with each result as soon as it is done."""
+
+    def run(self, jobs: Sequence[Job], on_row: RowCallback) -> None:
+        """Run every job (results in completion order)."""
+        ...
+
+
+class InProcess:
+    """One worker: this process."""
+
+    def run(self, jobs: Sequence[Job], on_row: RowCallback) -> None:
+        """Run the jobs one after the other."""
+        for job in jobs:
+            on_row(execute(job))
+
+
+class ProcessPool:
+    """A local pool of worker processes (forked, so the libraries are imported only once).
+
+    Every job carries its own seed, so the rows do not depend on which worker ran what.
+    """
+
+    def __init__(self, workers: int) -> None:
+        self.workers = workers
+
+    def run(self, jobs: Sequence[Job], on_row: RowCallback) -> None:
+        """Run the jobs on the pool, keeping at most 4 per worker queued."""
+        from paci_cli.run.replanning import warm_up
+        from paci_cli.sweep.execution import prepare
+
+        warm_up()  # import and load before forking: workers start warm
+        for scenario in {job.scenario for job in jobs}:
+            prepare(scenario)
+        context = multiprocessing.get_context("fork")
+        pending = list(jobs)[::-1]
+        with ProcessPoolExecutor(max_workers=self.workers, mp_context=context) as pool:
+            running: set[Future[dict[str, Any]]] = set()
+            try:
+                while pending or running:
+                    while pending and len(running) < 4 * self.workers:
+                        running.add(pool.submit(execute, pending.pop()))
+                    done, running = wait(running, return_when=FIRST_COMPLETED)
+                    for future in done:
+                        on_row(future.result())
+            except BaseException:
+                for future in running:
+                    future.cancel()
+                raise
+
+
+class DaskCluster:
+    """A Dask distributed cluster: an existing scheduler, or a LocalCluster started here.
+
+    Workers of a remote scheduler need paci installed and the plan file reachable at the
+    same path.
+    """
+
+    def __init__(self, address: str | None = None, local_workers: int | None = None) -> None:
+        if (address is None) == (local_workers is None):
+            raise ValueError("give a scheduler address or a number of local workers")
+        self.address = address
+        self.local_workers = local_workers
+
+    def run(self, jobs: Sequence[Job], on_row: RowCallback) -> None:
+        """Submit every job; collect rows as they complete."""
+        from distributed import Client, LocalCluster, as_completed
+
+        cluster = None
+        if self.local_workers is not None:
+            cluster = LocalCluster(
+                n_workers=self.local_workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+            )
+        client = Client(cluster if cluster is not None else self.address)
+        try:
+            futures = client.map(execute, list(jobs), pure=False)
+            for future in as_completed(futures):
+                on_row(future.result())
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
