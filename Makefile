@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 EXAMPLES := examples/customization_a.yaml examples/customization_b.yaml
 
-.PHONY: demo test lint typecheck unit bench schemas goldens traces lock clean
+.PHONY: demo test lint typecheck unit bench schemas goldens traces sweep-paper lock clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,14 @@ demo: $(STAMP)
 	$(BIN)/paci run out/customization_a.plan.json --human examples/traces/case3.csv \
 	  --out out/case3-waiting --behavior transfer-A-C=unlimited_time_stop $(PAPER_CASES)
 	$(BIN)/paci compare out/case1 out/case2 out/case3 out/case3-waiting
+
+## sweep-paper: the paper's campaign (Fig. 11): five d, nine R, 20 executions of segment 5
+sweep-paper: $(STAMP)
+	mkdir -p out
+	$(BIN)/paci compile examples/customization_a.yaml -o out/customization_a.plan.json --quiet
+	$(BIN)/paci sweep out/customization_a.plan.json --segment transfer-A-C \
+	  --obstruct at=0.5,start=0.5,duration=15 --grid d=0.02:0.10:5 --grid R=0.05:0.25:9 \
+	  --repeats 20 --seed 0 --out out/sweep-paper
 
 ## traces: regenerate examples/traces (the paper's interaction cases) from customization A
 traces: $(STAMP)

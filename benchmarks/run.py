@@ -242,6 +242,52 @@ def bench_run(repeats: int) -> dict[str, object]:
     return out
 
 
+def bench_sweep() -> dict[str, object]:
+    import tempfile
+
+    from paci_cli.api import compile_task, run_sweep
+    from paci_cli.human.synth import Obstruction
+    from paci_cli.sweep.executors import InProcess, ProcessPool
+
+    tmp = Path(tempfile.mkdtemp())
+    plan = tmp / "a.plan.json"
+    compile_task(EXAMPLE, plan)
+    long = Obstruction("transfer-A-C", at=0.5, start=0.5, duration=15.0)
+    paper = ["d=0.02:0.10:5", "R=0.05:0.25:9"]
+    began = time.perf_counter()
+    run_sweep(
+        plan,
+        ["transfer-A-C"],
+        paper,
+        tmp / "paper",
+        repeats=20,
+        obstruction=long,
+        executor=ProcessPool(2),
+    )
+    wall = time.perf_counter() - began
+    subset = ["d=0.02:0.10:5", "R=0.05:0.25:9"]
+    timings = {}
+    for workers, executor in ((1, InProcess()), (2, ProcessPool(2))):
+        began = time.perf_counter()
+        run_sweep(
+            plan,
+            ["transfer-A-C"],
+            subset,
+            tmp / f"w{workers}",
+            repeats=2,
+            obstruction=long,
+            executor=executor,
+        )
+        timings[workers] = time.perf_counter() - began
+    return {
+        "paper_campaign_900_wall_s_2_workers": wall,
+        "paper_campaign_goal_s": 15.0,
+        "executions_per_s": 900 / wall,
+        "speedup_2_over_1_workers_90_executions": timings[1] / timings[2],
+        "wall_s_90_executions": timings,
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
@@ -256,6 +302,7 @@ def main() -> None:
         "foundation": {**bench_cli(args.repeats), "kinematics": bench_kinematics()},
         "compile": {**bench_compile(args.repeats), **bench_compile_cli(args.repeats)},
         "run": bench_run(args.repeats),
+        "sweep": bench_sweep(),
     }
     from paci_cli.io import atomic_write_text
 
