@@ -28,6 +28,9 @@ demo: $(STAMP)
 	$(BIN)/paci run out/customization_a.plan.json --human examples/traces/case3.csv \
 	  --out out/case3-waiting --behavior transfer-A-C=unlimited_time_stop $(PAPER_CASES)
 	$(BIN)/paci compare out/case1 out/case2 out/case3 out/case3-waiting
+	$(BIN)/paci report out/case1 out/case2 out/case3 out/case3-waiting -o out/report \
+	  --plan out/customization_a.plan.json
+	@echo "report: out/report/index.html"
 
 ## sweep-paper: the paper's campaign (Fig. 11): five d, nine R, 20 executions of segment 5
 sweep-paper: $(STAMP)

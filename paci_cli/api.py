@@ -371,3 +371,38 @@ def run_sweep(
         "robot_speed": sp.robot_speed,
     }
     return SweepResult(summary, files, count[0], skipped, terms)
+
+
+def make_report(
+    runs: list[Path], out: Path, segment: str | None = None, plan_path: Path | None = None
+) -> list[Path]:
+    """Plots of runs (Fig. 8, Fig. 9, separation), 3D replays (with the plan) and index.html.
+
+    Returns:
+        The files written.
+    """
+    from paci_cli.report import figures
+    from paci_cli.report.page import index_html
+
+    data = [figures.read_run(r) for r in runs]
+    names = [d.name for d in data]
+    if len(set(names)) != len(names):  # runs of the same folder name in different places
+        for k, d in enumerate(data):
+            d.name = f"{k + 1}-{d.name}"
+    out.mkdir(parents=True, exist_ok=True)
+    images = [figures.cumulative_time(data, out / "cumulative_time.png")]
+    chosen = segment or figures.busiest_segment(data)
+    for d in data:
+        if chosen:
+            images.append(figures.controller_costs(d, chosen, out / f"costs_{d.name}.png"))
+        images.append(figures.separation(d, out / f"separation_{d.name}.png"))
+    replays: list[Path] = []
+    if plan_path is not None:
+        from paci_cli.report.replay import replay_html
+
+        plan = read_plan(plan_path, str(plan_path))
+        robot = robot_for_plan(plan, str(plan_path))
+        for d in data:
+            replays.append(replay_html(d, plan, robot, out / f"replay_{d.name}.html"))
+    page = index_html(data, images, replays, out / "index.html")
+    return [*images, *replays, page]

@@ -5,7 +5,18 @@ from __future__ import annotations
 import typer
 
 from paci_cli import __version__
-from paci_cli.cli import compare, compile, kinds, plan, run, schema, sweep, trace, validate
+from paci_cli.cli import (
+    compare,
+    compile,
+    kinds,
+    plan,
+    report,
+    run,
+    schema,
+    sweep,
+    trace,
+    validate,
+)
 
 app = typer.Typer(
     name="paci",
@@ -37,6 +48,7 @@ app.command()(trace.trace)
 app.command()(run.run)
 app.command()(compare.compare)
 app.command()(sweep.sweep)
+app.command()(report.report)
 app.add_typer(plan.app, name="plan")
 app.command()(schema.schema)
 app.command()(kinds.kinds)

@@ -167,6 +167,8 @@ def _segment_summary(run: SegmentRun, start: float, end: float) -> dict[str, Any
         "index": run.segment.index,
         "kind": run.segment.kind,
         "behavior": run.behavior.kind,
+        "reaction_distance": run.distances.reaction,
+        "inflation_radius": run.distances.inflation,
         "start": round(start, 4),
         "end": round(end, 4),
         "duration": round(end - start, 4),
@@ -277,6 +279,8 @@ def run_plan(
             if reading.sample != last_sample:
                 query.set_capsules(reading.capsules)
                 last_sample = reading.sample
+                if recorder is not None:
+                    recorder.sample(t, reading.names, reading.capsules)
             q = backend.read_state()
             distance = query.distance(q)
             if failsafe_reason is None:

@@ -1,4 +1,4 @@
-"""The run directory: events.jsonl, telemetry.csv and summary.json (DESIGN §5).
+"""The run directory: events.jsonl, telemetry.csv, sensed.csv and summary.json (DESIGN §5).
 
 Files grow in a hidden partial folder as the run goes (flushed every ``flush_every`` cycles)
 and move into the run directory only when the run ends, summary last, so an interrupted or
@@ -48,6 +48,8 @@ class RunRecorder:
             *(f"q{i + 1}" for i in range(len(joint_names))),
         ]
         self.telemetry.write(",".join(columns) + "\n")
+        self.sensed: TextIO = (self.partial / "sensed.csv").open("w", encoding="utf-8")
+        self.sensed.write("time,part,x1,y1,z1,x2,y2,z2,radius\n")
         self.flush_every = flush_every
         self.cycles = 0
         self._rows: list[str] = []
@@ -92,19 +94,30 @@ class RunRecorder:
         if self.cycles % self.flush_every == 0:
             self.flush()
 
+    def sample(self, t: float, names: tuple[str, ...], capsules: Any) -> None:
+        """Record a new sensor sample as the robot saw it (noise included)."""
+        for k, name in enumerate(names):
+            a, b = capsules.starts[k], capsules.ends[k]
+            self.sensed.write(
+                f"{t:.3f},{name},{a[0]:.4f},{a[1]:.4f},{a[2]:.4f},"
+                f"{b[0]:.4f},{b[1]:.4f},{b[2]:.4f},{capsules.radii[k]:.4f}\n"
+            )
+
     def flush(self) -> None:
         """Write the buffered rows and events to the partial files."""
         self.telemetry.write("".join(self._rows))
         self._rows.clear()
         self.telemetry.flush()
         self.events.flush()
+        self.sensed.flush()
 
     def finish(self, summary: dict[str, Any]) -> None:
         """Close the files, move them into the run directory, write the summary last."""
         self.flush()
         self.events.close()
         self.telemetry.close()
-        for name in ("events.jsonl", "telemetry.csv"):
+        self.sensed.close()
+        for name in ("events.jsonl", "telemetry.csv", "sensed.csv"):
             os.replace(self.partial / name, self.out / name)
         self.partial.rmdir()
         atomic_write_text(self.out / "summary.json", json.dumps(summary, indent=2) + "\n")
