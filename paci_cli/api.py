@@ -288,6 +288,23 @@ def run_sweep(
     points = axes.points()
     for values in points:
         at_point(part, values)  # refuses d <= 0 before anything runs
+    used = {c for s in part.segments for c in s.behavior.controllers}
+    for name in axes.names:
+        if name.startswith("costs.") and name.split(".")[1] not in used:
+            raise UserError(
+                f"no controller {name.split('.')[1]!r}",
+                [
+                    Diagnostic(
+                        "--grid",
+                        0,
+                        0,
+                        "sweep-grid",
+                        f"--grid {name}: no swept segment's behaviour uses controller "
+                        f"{name.split('.')[1]!r}",
+                        "controllers here: " + ", ".join(sorted(used)),
+                    )
+                ],
+            )
     speed, stop_time = tcp_speed_profile(part, robot)
     sp = protective_distance(
         separation or SeparationParameters(),

@@ -80,6 +80,16 @@ def test_a_point_with_no_clearance_is_refused_before_running(plan_file, tmp_path
     assert not (tmp_path / "results.csv").exists()
 
 
+def test_a_cost_override_for_a_controller_not_in_the_behaviour_is_refused(plan_file, tmp_path):
+    with pytest.raises(UserError) as err:
+        run_sweep(
+            plan_file, [SEGMENT], ["costs.alert.base=1,2"], tmp_path, repeats=1, obstruction=LONG
+        )
+    assert (
+        "no swept segment's behaviour uses controller 'alert'" in err.value.diagnostics[0].message
+    )
+
+
 def test_the_pool_and_dask_give_the_rows_of_one_process(plan_file, reference, tmp_path):
     run_sweep(
         plan_file,
