@@ -423,3 +423,109 @@ def make_report(
             replays.append(replay_html(d, plan, robot, out / f"replay_{d.name}.html"))
     page = index_html(data, images, replays, out / "index.html")
     return [*images, *replays, page]
+
+
+def send_to_edo(
+    source: Path,
+    host: str | None,
+    port: int = 9090,
+    plan_path: Path | None = None,
+    speed: int = 100,
+    segments: str | None = None,
+    resolution: int = 5,
+    record: Path | None = None,
+    dry_run: bool = False,
+    confirm: Callable[[str], None] | None = None,
+    before_moving: Callable[[int], None] | None = None,
+    heartbeat: bool = False,
+    on_step: Callable[[int, int, Any], None] | None = None,
+    options: Any = None,
+) -> int:
+    """Stream a plan (or what a run did) to an e.DO; return the number of steps sent.
+
+    Args:
+        source: a plan file, or a run directory (then ``plan_path`` is its plan).
+        host: the robot's address (ignored with ``dry_run``).
+        port: its rosbridge port.
+        plan_path: the plan of a run directory.
+        speed: the robot's speed override [%].
+        segments: ``A..B`` (ids or 1-based indices), or all.
+        resolution: joint waypoints per motion.
+        record: where to write every frame sent and received (JSON lines).
+        dry_run: connect to nothing (a simulated, always-acknowledging robot).
+        confirm: called at each wait with its message; returns when the operator confirmed.
+        before_moving: called with the number of steps once they are checked, before the first
+            command (the CLI's confirmation prompt).
+        heartbeat: arm the robot's watchdog while streaming.
+        on_step: called after each step with (done, total, step).
+        options: client timeouts and window.
+
+    Raises:
+        EdoError: the stream was refused or failed (a cancel was sent).
+    """
+    import time as _time
+
+    from paci_cli.backends.edo import (
+        DryRunTransport,
+        EdoClient,
+        EdoError,
+        EdoOptions,
+        Heartbeat,
+        Recorder,
+        RoslibpyTransport,
+    )
+    from paci_cli.send.stream import check, from_plan, from_run, select
+
+    if source.is_dir():
+        if plan_path is None:
+            raise EdoError("a run directory needs its plan: give --plan")
+        plan = read_plan(plan_path, str(plan_path))
+        steps = from_run(source, plan, select(plan, segments), resolution)
+    else:
+        plan = read_plan(source, str(source))
+        steps = from_plan(plan, select(plan, segments), resolution)
+    if not 1 <= speed <= 100:
+        raise EdoError(f"--speed {speed}: the override is a percentage, 1..100")
+    check(steps, plan)
+    if before_moving is not None:
+        before_moving(len(steps))
+    recorder = Recorder(record)
+    transport = (
+        DryRunTransport(recorder) if dry_run else RoslibpyTransport(host or "", port, recorder)
+    )
+    client = EdoClient(transport, options or EdoOptions())
+    sent = 0
+    sleep = (lambda _s: None) if dry_run else _time.sleep
+    ask = confirm or (lambda _m: None)
+    try:
+        client.connect()
+        beat = Heartbeat(transport) if heartbeat and not dry_run else None
+        if beat is not None:
+            beat.__enter__()
+        try:
+            for index, step in enumerate(steps):
+                if step.kind == "move":
+                    client.move(list(step.joints_deg), step.duration, step.fly, speed)
+                elif step.kind == "gripper":
+                    client.finish()
+                    client.move([], step.duration, False, speed, gripper_mm=step.width_mm)
+                elif step.kind == "wait":
+                    client.finish()
+                    ask(step.message)
+                else:
+                    client.finish()
+                    sleep(step.duration)
+                sent += 1
+                if on_step is not None:
+                    on_step(index + 1, len(steps), step)
+            client.finish()
+        finally:
+            if beat is not None:
+                beat.__exit__(None, None, None)
+    except BaseException:
+        client.cancel()
+        raise
+    finally:
+        client.close()
+        recorder.save()
+    return sent

@@ -13,6 +13,7 @@ from paci_cli.cli import (
     report,
     run,
     schema,
+    send_edo,
     sweep,
     trace,
     validate,
@@ -49,6 +50,7 @@ app.command()(run.run)
 app.command()(compare.compare)
 app.command()(sweep.sweep)
 app.command()(report.report)
+app.command(name="send-edo")(send_edo.send_edo)
 app.add_typer(plan.app, name="plan")
 app.command()(schema.schema)
 app.command()(kinds.kinds)

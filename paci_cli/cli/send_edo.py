@@ -1,0 +1,89 @@
+"""``paci send-edo PLAN|RUN_DIR --host H``: open-loop commands to a physical e.DO."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from paci_cli.cli.boundary import boundary
+
+
+@boundary
+def send_edo(
+    source: Annotated[
+        Path, typer.Argument(help="A plan, or a run directory (with --plan).", show_default=False)
+    ],
+    host: Annotated[str | None, typer.Option(help="The robot's address (rosbridge).")] = None,
+    port: Annotated[int, typer.Option(help="rosbridge port.")] = 9090,
+    plan: Annotated[Path | None, typer.Option(help="The plan of a run directory.")] = None,
+    speed: Annotated[int, typer.Option(help="Speed override [%].", min=1, max=100)] = 100,
+    segments: Annotated[str | None, typer.Option(help="A..B: ids or 1-based indices.")] = None,
+    resolution: Annotated[
+        int, typer.Option(help="Joint waypoints per motion.", min=1, max=100)
+    ] = 5,
+    record: Annotated[
+        Path | None, typer.Option(help="Write every frame sent and received (JSON lines).")
+    ] = None,
+    dry_run: Annotated[bool, typer.Option(help="Connect to nothing; write the record.")] = False,
+    yes: Annotated[bool, typer.Option("--yes", help="Do not ask before the robot moves.")] = False,
+    init: Annotated[
+        bool, typer.Option(help="Initialise, release the brakes and calibrate, then stop.")
+    ] = False,
+    heartbeat: Annotated[
+        bool, typer.Option(help="Arm the robot's watchdog: it brakes if paci dies.")
+    ] = False,
+) -> None:
+    """Stream a plan (or what a run did) to a Comau e.DO, every command acknowledged."""
+    from paci_cli.api import send_to_edo
+    from paci_cli.backends.edo import EdoClient, EdoError, Recorder, RoslibpyTransport
+
+    if not dry_run and host is None:
+        raise EdoError("give --host (or --dry-run)")
+    if init:
+        if dry_run:
+            raise EdoError("--init needs a robot")
+        recorder = Recorder(record)
+        client = EdoClient(RoslibpyTransport(host or "", port, recorder))
+        try:
+            client.initialise()
+        finally:
+            client.close()
+            recorder.save()
+        print("the e.DO is calibrated")
+        return
+
+    def ask(count: int) -> None:
+        if dry_run or yes:
+            return
+        answer = input(
+            f"{count} steps will move the e.DO at {host} (speed {speed} %). Type 'yes': "
+        )
+        if answer.strip().lower() != "yes":
+            raise typer.Exit(1)
+
+    def enter(message: str) -> None:
+        if dry_run:
+            return
+        input(f"[wait] {message} — press ENTER when done ")
+
+    def progress(done: int, total: int, step: object) -> None:
+        print(f"\r{done}/{total} steps", end="", flush=True)
+
+    sent = send_to_edo(
+        source,
+        host,
+        port,
+        plan,
+        speed,
+        segments,
+        resolution,
+        record,
+        dry_run,
+        confirm=enter,
+        before_moving=ask,
+        heartbeat=heartbeat,
+        on_step=progress,
+    )
+    print(f"\n{sent} steps sent" + (" (dry run)" if dry_run else ""))

@@ -1,0 +1,199 @@
+"""The e.DO command stream of a plan (nominal) or of a run (what the controllers did).
+
+A motion segment becomes ``resolution`` joint waypoints blended with the fly delay, the last
+one stopping at its target; a run's stops become a stop and a dwell where the robot stood;
+tool segments become gripper moves (mm); waits wait for ENTER or for the run's recorded
+confirmation time. Every target is checked against the joint limits before anything is sent.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+from typing import NamedTuple
+
+from paci_cli.backends.edo import EdoError, degrees
+from paci_cli.plan.model import Plan
+
+
+class Step(NamedTuple):
+    """One element of the stream.
+
+    Attributes:
+        kind: ``move``, ``gripper``, ``wait`` or ``dwell``.
+        segment: the plan segment it belongs to.
+        joints_deg: target [deg] for a move.
+        duration: planned time to reach it, or the dwell/wait time [s].
+        fly: blend into the next move.
+        width_mm: gripper target [mm].
+        message: shown at a wait.
+    """
+
+    kind: str
+    segment: str
+    joints_deg: tuple[float, ...] = ()
+    duration: float = 0.0
+    fly: bool = False
+    width_mm: float | None = None
+    message: str = ""
+
+
+def select(plan: Plan, spec: str | None) -> list[str]:
+    """Segment ids of ``A..B`` (inclusive, by id or 1-based index), or all."""
+    ids = [s.id for s in plan.segments]
+    if not spec:
+        return ids
+    first, _, last = spec.partition("..")
+
+    def index(token: str) -> int:
+        token = token.strip()
+        if token.isdigit() and 1 <= int(token) <= len(ids):
+            return int(token) - 1
+        if token in ids:
+            return ids.index(token)
+        raise EdoError(
+            f"--segments {spec!r}: no segment {token!r}", "give ids or 1-based indices, A..B"
+        )
+
+    a = index(first)
+    b = index(last) if last else a
+    if b < a:
+        raise EdoError(f"--segments {spec!r}: the range runs backwards")
+    return ids[a : b + 1]
+
+
+def _waypoints(
+    q: list[list[float]], t: list[float], resolution: int
+) -> list[tuple[list[float], float]]:
+    n = len(q)
+    if n < 2:
+        return []
+    picks = sorted({round(k * (n - 1) / resolution) for k in range(1, resolution + 1)})
+    out, previous = [], 0
+    for k in picks:
+        out.append((q[k], t[k] - t[previous]))
+        previous = k
+    return out
+
+
+def from_plan(plan: Plan, segments: list[str], resolution: int) -> list[Step]:
+    """The nominal stream of the chosen segments."""
+    steps: list[Step] = []
+    for segment in plan.segments:
+        if segment.id not in segments:
+            continue
+        tool = segment.tool
+        if tool is not None and tool.action == "wait":
+            steps.append(Step("wait", segment.id, message=tool.message or segment.id))
+        elif tool is not None and tool.width_after is not None:
+            duration = segment.nominal_duration
+            steps.append(
+                Step(
+                    "gripper",
+                    segment.id,
+                    duration=duration,
+                    width_mm=round(tool.width_after * 1000, 3),
+                )
+            )
+        else:
+            tr = segment.trajectory
+            points = _waypoints(tr.q, tr.t, resolution)
+            for k, (q, dt) in enumerate(points):
+                steps.append(
+                    Step("move", segment.id, tuple(degrees(q)), dt, fly=k < len(points) - 1)
+                )
+    return steps
+
+
+def from_run(run_dir: Path, plan: Plan, segments: list[str], resolution: int) -> list[Step]:
+    """What the run did: its commanded path, stopping and dwelling where it stopped."""
+    try:
+        summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
+        with (run_dir / "telemetry.csv").open(encoding="utf-8") as handle:
+            rows = list(csv.DictReader(handle))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise EdoError(f"cannot read the run {run_dir}: {exc}") from None
+    if summary["plan"]["sha256"] != plan.content_sha256:
+        raise EdoError(
+            f"{run_dir} was run from another plan", "give the plan the run used (--plan)"
+        )
+    joints = [k for k in rows[0] if k.startswith("q")] if rows else []
+    by_id = {s.id: s for s in plan.segments}
+    steps: list[Step] = []
+    for seg in summary["segments"]:
+        if seg["id"] not in segments:
+            continue
+        ref = by_id[seg["id"]]
+        tool = ref.tool
+        if tool is not None and tool.action == "wait":
+            steps.append(
+                Step(
+                    "dwell", seg["id"], duration=seg["duration"], message=tool.message or seg["id"]
+                )
+            )
+            continue
+        if tool is not None and tool.width_after is not None:
+            steps.append(
+                Step(
+                    "gripper",
+                    seg["id"],
+                    duration=seg["duration"],
+                    width_mm=round(tool.width_after * 1000, 3),
+                )
+            )
+            continue
+        mine = [r for r in rows if r["segment"] == seg["id"]]
+        # split into moving stretches and stops (path rate 0 away from the ends)
+        stretch: list[dict[str, str]] = []
+        stopped_since: float | None = None
+        for r in mine:
+            moving = float(r["rate"]) > 0.0
+            if moving:
+                if stopped_since is not None:
+                    pause = float(r["time"]) - stopped_since
+                    if pause >= 1.0:
+                        steps.append(Step("dwell", seg["id"], duration=pause))
+                    stopped_since = None
+                stretch.append(r)
+            else:
+                if stretch:
+                    steps += _stretch(stretch, joints, resolution, seg["id"])
+                    stretch = []
+                if stopped_since is None:
+                    stopped_since = float(r["time"])
+        if stretch:
+            steps += _stretch(stretch, joints, resolution, seg["id"])
+    return steps
+
+
+def _stretch(
+    rows: list[dict[str, str]], joints: list[str], resolution: int, segment: str
+) -> list[Step]:
+    q = [[float(r[j]) for j in joints] for r in rows]
+    t = [float(r["time"]) for r in rows]
+    points = _waypoints(q, t, resolution)
+    return [
+        Step("move", segment, tuple(degrees(p)), dt, fly=k < len(points) - 1)
+        for k, (p, dt) in enumerate(points)
+    ]
+
+
+def check(steps: list[Step], plan: Plan) -> None:
+    """Refuse a stream with a joint target beyond the limits or a gripper width off 0-80 mm."""
+    lower = [math.degrees(v) for v in plan.robot.limits.lower]
+    upper = [math.degrees(v) for v in plan.robot.limits.upper]
+    names = plan.robot.joint_names
+    for k, step in enumerate(steps):
+        for j, value in enumerate(step.joints_deg):
+            if not (lower[j] - 1e-6 <= value <= upper[j] + 1e-6) or not math.isfinite(value):
+                raise EdoError(
+                    f"step {k} of segment '{step.segment}': {names[j]} = {value:.3f} deg is "
+                    f"outside [{lower[j]:.1f}, {upper[j]:.1f}] deg; nothing was sent"
+                )
+        if step.width_mm is not None and not 0.0 <= step.width_mm <= 80.0:
+            raise EdoError(
+                f"step {k} of segment '{step.segment}': gripper width {step.width_mm} mm is "
+                "outside 0-80 mm"
+            )
