@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import itertools
 import json
 import platform
 import statistics
@@ -288,6 +289,42 @@ def bench_sweep() -> dict[str, object]:
     }
 
 
+def bench_edo() -> dict[str, object]:
+    import tempfile
+
+    sys.path.insert(0, str(ROOT))
+    from paci_cli.api import compile_task, send_to_edo
+    from paci_cli.backends.edo import EdoOptions
+    from tests.edo.emulator import Emulator
+
+    plan = Path(tempfile.mkdtemp()) / "a.plan.json"
+    compile_task(EXAMPLE, plan)
+    emulator = Emulator(move_time=0.0)
+    port = emulator.start()
+    timeline: list[tuple[str, float]] = []
+    try:
+        began = time.perf_counter()
+        sent = send_to_edo(
+            plan, "127.0.0.1", port, resolution=20, options=EdoOptions(), timeline=timeline
+        )
+        wall = time.perf_counter() - began
+    finally:
+        emulator.stop()
+    moves = len(emulator.moves)
+    gaps = [
+        (t_next - t) * 1e3
+        for (kind, t), (next_kind, t_next) in itertools.pairwise(timeline)
+        if kind == "ack" and next_kind == "publish"
+    ]
+    return {
+        "commands_per_s_against_emulator": moves / wall,
+        "moves": moves,
+        "steps": sent,
+        "ack_to_next_publish_ms_median": statistics.median(gaps) if gaps else None,
+        "ack_to_next_publish_ms_p95": float(np.percentile(gaps, 95)) if gaps else None,
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
@@ -303,6 +340,7 @@ def main() -> None:
         "compile": {**bench_compile(args.repeats), **bench_compile_cli(args.repeats)},
         "run": bench_run(args.repeats),
         "sweep": bench_sweep(),
+        "edo": bench_edo(),
     }
     from paci_cli.io import atomic_write_text
 

@@ -440,6 +440,7 @@ def send_to_edo(
     heartbeat: bool = False,
     on_step: Callable[[int, int, Any], None] | None = None,
     options: Any = None,
+    timeline: list[tuple[str, float]] | None = None,
 ) -> int:
     """Stream a plan (or what a run did) to an e.DO; return the number of steps sent.
 
@@ -459,6 +460,7 @@ def send_to_edo(
         heartbeat: arm the robot's watchdog while streaming.
         on_step: called after each step with (done, total, step).
         options: client timeouts and window.
+        timeline: receives the (ack/publish, time) events of the stream (benchmarks).
 
     Raises:
         EdoError: the stream was refused or failed (a cancel was sent).
@@ -528,4 +530,6 @@ def send_to_edo(
     finally:
         client.close()
         recorder.save()
+        if timeline is not None:
+            timeline.extend(client.timeline)
     return sent

@@ -311,6 +311,8 @@ class EdoClient:
         self.state: tuple[int, int] | None = None
         self.lost = False
         self.pending: deque[_Pending] = deque()
+        self.timeline: list[tuple[str, float]] = []
+        """(``ack`` or ``publish``, monotonic time [s]) of every move ack and publish."""
 
     # -- incoming ----------------------------------------------------------------------
     def _message(self, topic: str, message: dict[str, Any]) -> None:
@@ -319,6 +321,7 @@ class EdoClient:
                 self.state = (int(message.get("current_state", -1)), int(message.get("opcode", 0)))
             elif topic == "/machine_movement_ack":
                 self.acks.append(Ack(int(message.get("type", 0)), int(message.get("data", 0))))
+                self.timeline.append(("ack", time.monotonic()))
             self.lock.notify_all()
 
     def _closed(self) -> None:
@@ -370,6 +373,7 @@ class EdoClient:
         if self.lost or not self.transport.connected:
             self.lost = True
             self._check_state()
+        self.timeline.append(("publish", time.monotonic()))
         self.transport.publish("/bridge_move", "edo_core_msgs/MovementCommand", message)
 
     def _next_ack(self, deadline: float, what: str) -> Ack:

@@ -68,22 +68,40 @@ def send_edo(
             return
         input(f"[wait] {message} — press ENTER when done ")
 
-    def progress(done: int, total: int, step: object) -> None:
-        print(f"\r{done}/{total} steps", end="", flush=True)
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
-    sent = send_to_edo(
-        source,
-        host,
-        port,
-        plan,
-        speed,
-        segments,
-        resolution,
-        record,
-        dry_run,
-        confirm=enter,
-        before_moving=ask,
-        heartbeat=heartbeat,
-        on_step=progress,
-    )
-    print(f"\n{sent} steps sent" + (" (dry run)" if dry_run else ""))
+    console = Console(stderr=True)
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        console=console,
+        transient=True,
+        disable=not console.is_terminal,
+    ) as view:
+        bar = view.add_task("e.DO", total=None)
+
+        def progress(done: int, total: int, step: object) -> None:
+            segment = getattr(step, "segment", "")
+            kind = getattr(step, "kind", "")
+            view.update(
+                bar, completed=done, total=total, description=f"{segment}: {kind} acknowledged"
+            )
+
+        sent = send_to_edo(
+            source,
+            host,
+            port,
+            plan,
+            speed,
+            segments,
+            resolution,
+            record,
+            dry_run,
+            confirm=enter,
+            before_moving=ask,
+            heartbeat=heartbeat,
+            on_step=progress,
+        )
+    print(f"{sent} steps sent" + (" (dry run)" if dry_run else ""))
