@@ -79,13 +79,24 @@ def task_schema() -> dict[str, Any]:
 
 
 def write_schemas(folder: Path) -> list[Path]:
-    """Write every JSON Schema paci publishes into ``folder``; return the files written."""
+    """Write the JSON Schemas of the task file and the occupancy file into ``folder``."""
     from paci_cli.io import atomic_write_text
+
+    from pydantic import TypeAdapter
+
+    from paci_cli.human.occupancy import VolumeFile
 
     folder.mkdir(parents=True, exist_ok=True)
     target = folder / "task.schema.json"
     atomic_write_text(target, json.dumps(task_schema(), indent=2, sort_keys=True) + "\n")
-    return [target]
+    volumes = {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        **TypeAdapter(VolumeFile).json_schema(),
+        "title": "paci occupancy volumes",
+    }
+    other = folder / "volumes.schema.json"
+    atomic_write_text(other, json.dumps(volumes, indent=2, sort_keys=True) + "\n")
+    return [target, other]
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ from paci_cli import __version__
 from paci_cli.cli import (
     compare,
     compile,
+    hov,
     kinds,
     plan,
     report,
@@ -52,6 +53,7 @@ app.command()(sweep.sweep)
 app.command()(report.report)
 app.command(name="send-edo")(send_edo.send_edo)
 app.add_typer(plan.app, name="plan")
+app.add_typer(hov.app, name="hov")
 app.command()(schema.schema)
 app.command()(kinds.kinds)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, NamedTuple
 
-from paci_cli.plan.model import StatsRef, ToolRef
+from paci_cli.plan.model import CandidateRef, StatsRef, ToolRef
 
 if TYPE_CHECKING:
     from paci_cli.kin.collision import CollisionWorld
@@ -53,6 +53,7 @@ class PlannedSegment(NamedTuple):
     stats: StatsRef
     tool: ToolRef | None = None
     gripper_width: float | None = None
+    candidates: tuple[CandidateRef, ...] = ()
 
 
 class SegmentFailed(Exception):

@@ -268,6 +268,7 @@ def compile_loaded(
                     tool=planned.tool,
                     nominal_duration=0.0 if wait else planned.trajectory.duration,
                     stats=planned.stats,
+                    candidates=list(planned.candidates),
                     **_scales(job),
                 )
             )

@@ -133,6 +133,27 @@ class StatsRef(_Model):
     straight_length: float = 0.0
 
 
+class CandidateRef(_Model):
+    """One candidate path of a human_occupancy_volumes segment (docs/hov.md).
+
+    ``threshold``: volumes with probability at least this were avoided (None: none avoided);
+    ``duration`` T_k [s]; ``interference`` π_k with its ``pi_lower``/``pi_upper`` bounds;
+    ``delay`` D_k [s]; ``expected`` T_k + π_k D_k [s]; ``path_length`` [rad]; ``chosen``.
+    """
+
+    threshold: float | None
+    feasible: bool
+    reason: str = ""
+    duration: float = 0.0
+    interference: float = 0.0
+    pi_lower: float = 0.0
+    pi_upper: float = 0.0
+    delay: float = 0.0
+    expected: float = 0.0
+    path_length: float = 0.0
+    chosen: bool = False
+
+
 class SegmentRef(_Model):
     """One segment of the plan, in execution order."""
 
@@ -151,6 +172,8 @@ class SegmentRef(_Model):
     acceleration_scale: float = 1.0
     """Effective scale (global × segment) on the acceleration limits the trajectory keeps."""
     stats: StatsRef = Field(default_factory=StatsRef)
+    candidates: list[CandidateRef] = Field(default_factory=list)
+    """For human_occupancy_volumes segments: every candidate and the numbers behind the choice."""
 
 
 class Plan(_Model):

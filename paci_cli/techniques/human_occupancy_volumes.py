@@ -31,12 +31,7 @@ class Spec(PlannedMotionSpec):
         return [TargetRef(("goal",), self.goal)]
 
     def plan(self, job: SegmentJob) -> PlannedSegment:
-        """Not available yet: the candidate paths and their expected times (issue 5)."""
-        from paci_cli.compile.job import SegmentFailed
+        """One candidate per threshold; the one of least expected time T + π D wins."""
+        from paci_cli.compile.hov import plan_with_volumes
 
-        raise SegmentFailed(
-            "unsupported",
-            "this paci validates human_occupancy_volumes segments but cannot plan them yet",
-            (),
-            "use technique user_defined for this segment until occupancy planning lands",
-        )
+        return plan_with_volumes(self, job)

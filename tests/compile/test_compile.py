@@ -245,12 +245,11 @@ def test_an_invalid_task_is_not_compiled(tmp_path):
     assert err.value.diagnostics[0].code == "unknown-planner"
 
 
-def test_occupancy_volume_segments_are_refused_clearly():
-    loaded = load_task(CORPUS / "valid" / "every_kind.yaml")
-    with pytest.raises(PlanningError) as err:
-        compile_loaded(loaded)
-    (diag,) = err.value.diagnostics
-    assert diag.code == "unsupported"
+def test_every_kind_compiles_with_its_occupancy_candidates():
+    plan = compile_loaded(load_task(CORPUS / "valid" / "every_kind.yaml"))
+    around = next(s for s in plan.segments if s.id == "around")
+    assert [c.threshold for c in around.candidates] == [0.5, None]
+    assert sum(c.chosen for c in around.candidates) == 1
 
 
 ACROSS_THE_AXIS = """version: 1

@@ -1,0 +1,80 @@
+"""``paci hov build|show``: human occupancy volumes from traces."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from paci_cli.cli.boundary import boundary
+
+app = typer.Typer(
+    help="Human occupancy volumes (after Pellegrinelli et al. 2016).", no_args_is_help=True
+)
+
+
+@app.command()
+@boundary
+def build(
+    traces: Annotated[list[Path], typer.Argument(help="Recorded traces.", show_default=False)],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Occupancy file to write (YAML).")],
+    voxel: Annotated[float, typer.Option(help="Voxel edge [m].", min=0.005, max=0.5)] = 0.04,
+    thresholds: Annotated[
+        str, typer.Option(help="Probability thresholds of the HOVs.")
+    ] = "0.1,0.3,0.6",
+    rate: Annotated[float, typer.Option(help="Sampling of the traces [Hz].", min=0.5)] = 10.0,
+    exclude: Annotated[list[str] | None, typer.Option(help="Body parts to leave out.")] = None,
+) -> None:
+    """Build the voxel grid: per voxel, the fraction of time the operator occupies it."""
+    from paci_cli.errors import Diagnostic, UserError
+    from paci_cli.human.occupancy import build_grid, write_grid
+    from paci_cli.human.trace import load_trace
+
+    try:
+        levels = [float(v) for v in thresholds.split(",")]
+        if not all(0.0 <= v <= 1.0 for v in levels):
+            raise ValueError
+    except ValueError:
+        raise UserError(
+            "bad thresholds",
+            [
+                Diagnostic(
+                    "--thresholds",
+                    0,
+                    0,
+                    "value",
+                    "--thresholds: probabilities in [0, 1], comma-separated",
+                )
+            ],
+        ) from None
+    loaded = [load_trace(t, str(t)) for t in traces]
+    grid = build_grid(loaded, voxel, levels, rate, tuple(exclude or ()))
+    write_grid(out, grid)
+    print(f"wrote {out}: {len(grid['voxels'])} occupied voxels from {len(loaded)} trace(s)")  # type: ignore[arg-type]
+
+
+@app.command()
+@boundary
+def show(
+    volumes: Annotated[Path, typer.Argument(help="An occupancy file.", show_default=False)],
+) -> None:
+    """Summarise an occupancy file: cells per HOV, occupied volume, extent."""
+    from paci_cli.human.occupancy import load_volumes
+
+    occupancy = load_volumes(volumes, str(volumes))
+    print(f"{volumes}: {occupancy.count} occupied cells")
+    if occupancy.count:
+        lo, hi = occupancy.lows.min(axis=0), occupancy.highs.max(axis=0)
+        print(
+            f"  extent [m]: x {lo[0]:.2f}..{hi[0]:.2f}, y {lo[1]:.2f}..{hi[1]:.2f}, "
+            f"z {lo[2]:.2f}..{hi[2]:.2f}"
+        )
+    for threshold in occupancy.thresholds:
+        cells = occupancy.above(threshold)
+        volume = (
+            float(((occupancy.highs - occupancy.lows)[cells].prod(axis=1)).sum())
+            if len(cells)
+            else 0.0
+        )
+        print(f"  HOV p >= {threshold:g}: {len(cells)} cells, {volume * 1000:.1f} l")
