@@ -325,6 +325,40 @@ def bench_edo() -> dict[str, object]:
     }
 
 
+def bench_hov() -> dict[str, object]:
+    import tempfile
+
+    from paci_cli.api import check_hov, compile_task
+
+    plan = Path(tempfile.mkdtemp()) / "hov.plan.json"
+    compiled = compile_task(ROOT / "examples" / "hov" / "task.yaml", plan)
+    segment = next(s for s in compiled.segments if s.id == "transfer-A-C")
+    held_out = [ROOT / "examples" / "hov" / f"trace{k:02d}.csv" for k in range(5, 10)]
+    rows = check_hov(plan, "transfer-A-C", held_out)
+    chosen = next(r for r in rows if r["chosen"])
+    return {
+        "prediction_error_chosen": chosen["error"],
+        "prediction_error_goal": 0.10,
+        "chosen_was_best": chosen["best"],
+        "candidates": rows,
+        "hov_task_warm_compile_ms": _warm_compile_ms(ROOT / "examples" / "hov" / "task.yaml"),
+        "same_task_user_defined_warm_compile_ms": _warm_compile_ms(EXAMPLE),
+        "chosen_candidate_planning_ms": (
+            segment.stats.planning_s + segment.stats.shortening_s + segment.stats.retiming_s
+        )
+        * 1e3,
+    }
+
+
+def _warm_compile_ms(task: Path) -> float:
+    from paci_cli.compile.pipeline import compile_loaded
+    from paci_cli.spec.load import load_task
+
+    loaded = load_task(task)
+    compile_loaded(loaded)
+    return statistics.median(compile_loaded(loaded).timings["total_s"] * 1e3 for _ in range(5))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
@@ -341,6 +375,7 @@ def main() -> None:
         "run": bench_run(args.repeats),
         "sweep": bench_sweep(),
         "edo": bench_edo(),
+        "hov": bench_hov(),
     }
     from paci_cli.io import atomic_write_text
 

@@ -25,6 +25,9 @@ def build(
     ] = "0.1,0.3,0.6",
     rate: Annotated[float, typer.Option(help="Sampling of the traces [Hz].", min=0.5)] = 10.0,
     exclude: Annotated[list[str] | None, typer.Option(help="Body parts to leave out.")] = None,
+    window: Annotated[
+        str | None, typer.Option(help="START:END [s]: only this time window of the traces.")
+    ] = None,
 ) -> None:
     """Build the voxel grid: per voxel, the fraction of time the operator occupies it."""
     from paci_cli.errors import Diagnostic, UserError
@@ -48,8 +51,24 @@ def build(
                 )
             ],
         ) from None
+    span = None
+    if window is not None:
+        try:
+            start_s, end_s = window.split(":")
+            span = (float(start_s), float(end_s))
+            if not span[0] < span[1]:
+                raise ValueError
+        except ValueError:
+            raise UserError(
+                "bad window",
+                [
+                    Diagnostic(
+                        "--window", 0, 0, "value", "--window: START:END in seconds, START < END"
+                    )
+                ],
+            ) from None
     loaded = [load_trace(t, str(t)) for t in traces]
-    grid = build_grid(loaded, voxel, levels, rate, tuple(exclude or ()))
+    grid = build_grid(loaded, voxel, levels, rate, tuple(exclude or ()), span)
     write_grid(out, grid)
     print(f"wrote {out}: {len(grid['voxels'])} occupied voxels from {len(loaded)} trace(s)")  # type: ignore[arg-type]
 
@@ -78,3 +97,46 @@ def show(
             else 0.0
         )
         print(f"  HOV p >= {threshold:g}: {len(cells)} cells, {volume * 1000:.1f} l")
+
+
+@app.command()
+@boundary
+def check(
+    plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
+    segment: Annotated[str, typer.Option(help="The human_occupancy_volumes segment.")],
+    human: Annotated[list[Path], typer.Option("--human", help="Held-out traces.")],
+    confirm_after: Annotated[
+        float, typer.Option(help="Emulated operator at waits [s].", min=0)
+    ] = 2.0,
+) -> None:
+    """Predicted vs simulated execution time of every candidate, on held-out traces."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from paci_cli.api import check_hov
+
+    rows = check_hov(plan, segment, human, confirm_after)
+    table = Table(
+        title=f"{segment}: predicted vs simulated over {len(human)} trace(s) [s]",
+        title_justify="left",
+    )
+    for column in ("avoids p >=", "nominal", "predicted", "simulated", "error", "chosen", "best"):
+        table.add_column(column, justify="right")
+    for r in rows:
+        table.add_row(
+            "-" if r["threshold"] is None else f"{r['threshold']:g}",
+            f"{r['nominal']:.2f}",
+            f"{r['predicted']:.2f}",
+            f"{r['simulated']:.2f}",
+            "-" if r["error"] is None else f"{r['error'] * 100:.1f} %",
+            "yes" if r["chosen"] else "",
+            "yes" if r["best"] else "",
+        )
+    Console().print(table)
+    chosen = next((r for r in rows if r["chosen"]), None)
+    if chosen is not None:
+        print(
+            "the chosen candidate was "
+            + ("the best" if chosen["best"] else "not the best")
+            + " on these traces"
+        )

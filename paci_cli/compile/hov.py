@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
-from paci_cli.compile.motion import finish, free_path
+from paci_cli.compile.motion import finish, free_path, trajectory_ref
 from paci_cli.human.occupancy import Occupancy, VolumeFileError, load_volumes
 from paci_cli.kin.collision import CollisionWorld, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
@@ -19,12 +19,16 @@ from paci_cli.plan.model import CandidateRef
 
 
 def swept_cells(
-    robot: RobotModel, q: FloatArray, occupancy: Occupancy, every: int = 3
+    robot: RobotModel, q: FloatArray, occupancy: Occupancy, reach: float = 0.0, every: int = 3
 ) -> np.ndarray:
-    """Indices of the cells the robot's collision geometry passes through along ``q``."""
+    """Indices of the cells within ``reach`` [m] of the robot's geometry along ``q``.
+
+    With the reaction distance as ``reach``, these are the cells where the operator would
+    stop the robot.
+    """
     if occupancy.count == 0:
         return np.zeros(0, dtype=int)
-    world = CollisionWorld(robot, _obstacles(occupancy, 0.0))
+    world = CollisionWorld(robot, _obstacles(occupancy, 0.0), margin=reach)
     hit: set[int] = set()
     for config in [*q[::every], q[-1]]:
         if world.in_collision(config):
@@ -47,10 +51,10 @@ def interference(p: np.ndarray) -> tuple[float, float, float]:
     return estimate, float(np.max(p)), float(min(1.0, np.sum(p)))
 
 
-def _obstacles(occupancy: Occupancy, threshold: float) -> list[ObstacleShape]:
+def _obstacles(occupancy: Occupancy, threshold: float, grow: float = 0.0) -> list[ObstacleShape]:
     shapes = []
     for k in occupancy.above(threshold):
-        lo, hi = occupancy.lows[k], occupancy.highs[k]
+        lo, hi = occupancy.lows[k] - grow, occupancy.highs[k] + grow
         centre = (lo + hi) / 2.0
         shapes.append(
             ObstacleShape(
@@ -77,11 +81,21 @@ def plan_with_volumes(spec: object, job: SegmentJob) -> PlannedSegment:
     goal = job.targets[0]
     results: list[tuple[CandidateRef, PlannedSegment | None]] = []
     stop_time = float(np.max(job.velocity_limits / job.acceleration_limits))
+    d = job.loaded.task.defaults
+    reaction = (
+        job.loaded.task.segments[job.index]
+        .behavior.distances(
+            d.reaction_distance, d.inflation_radius, d.emergency_distance, d.alert_distance
+        )
+        .reaction
+    )
     for level in levels:
         world = (
             base_world
             if level is None
-            else CollisionWorld(job.robot, [*base_world.obstacles, *_obstacles(occupancy, level)])
+            else CollisionWorld(
+                job.robot, [*base_world.obstacles, *_obstacles(occupancy, level, grow=reaction)]
+            )
         )
         job.world = world
         try:
@@ -95,7 +109,7 @@ def plan_with_volumes(spec: object, job: SegmentJob) -> PlannedSegment:
             continue
         finally:
             job.world = base_world
-        cells = swept_cells(job.robot, planned.trajectory.q, occupancy)
+        cells = swept_cells(job.robot, planned.trajectory.q, occupancy, reach=reaction)
         pi, low, high = interference(occupancy.probability[cells])
         weights = occupancy.probability[cells]
         dwell = (
@@ -115,6 +129,7 @@ def plan_with_volumes(spec: object, job: SegmentJob) -> PlannedSegment:
                     delay=round(delay, 4),
                     expected=round(duration + pi * delay, 4),
                     path_length=round(planned.stats.path_length, 4),
+                    trajectory=trajectory_ref(planned, job.retime.step),
                 ),
                 planned,
             )

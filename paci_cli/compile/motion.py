@@ -18,6 +18,7 @@ from paci_cli.kin.planning import (
 )
 from paci_cli.kin.retime import RetimeFailed, retime_path
 from paci_cli.kin.robot import FloatArray
+from paci_cli.plan.model import TrajectoryRef
 
 Loc = tuple[str | int, ...]
 
@@ -119,3 +120,15 @@ def finish(job: SegmentJob, path: FloatArray, loc: Loc, verify: bool = True) -> 
         }
     )
     return PlannedSegment(trajectory, stats)
+
+
+def trajectory_ref(planned: PlannedSegment, step: float) -> TrajectoryRef:
+    """A planned trajectory as plan-file data (rounded to 1e-9)."""
+    tr = planned.trajectory
+    return TrajectoryRef(
+        step=step,
+        t=np.round(tr.t, 9).tolist(),
+        q=np.round(tr.q, 9).tolist(),
+        qd=np.round(tr.qd, 9).tolist(),
+        qdd=np.round(tr.qdd, 9).tolist(),
+    )

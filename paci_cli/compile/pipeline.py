@@ -12,6 +12,7 @@ import numpy as np
 from paci_cli import __version__
 from paci_cli.behaviors.base import BehaviorSpec
 from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
+from paci_cli.compile.motion import trajectory_ref
 from paci_cli.errors import Diagnostic, PlanningError, TaskFileError, sort_diagnostics
 from paci_cli.kin.collision import CollisionWorld
 from paci_cli.kin.retime import RetimeOptions
@@ -29,7 +30,6 @@ from paci_cli.plan.model import (
     SegmentRef,
     SourceRef,
     TaskRef,
-    TrajectoryRef,
 )
 from paci_cli.spec.configurations import obstacle_shapes
 from paci_cli.spec.load import LoadedTask
@@ -80,17 +80,6 @@ def _behavior_ref(spec: BehaviorSpec, loaded: LoadedTask) -> BehaviorRef:
         inflation_radius=distances.inflation,
         emergency_distance=distances.emergency,
         alert_distance=distances.alert,
-    )
-
-
-def _trajectory_ref(planned: PlannedSegment, step: float) -> TrajectoryRef:
-    tr = planned.trajectory
-    return TrajectoryRef(
-        step=step,
-        t=np.round(tr.t, 9).tolist(),
-        q=np.round(tr.q, 9).tolist(),
-        qd=np.round(tr.qd, 9).tolist(),
-        qdd=np.round(tr.qdd, 9).tolist(),
     )
 
 
@@ -238,7 +227,7 @@ def compile_loaded(
                         technique="user_defined",
                         source=SourceRef(file=source.file, line=source.line, col=source.col),
                         behavior=_behavior_ref(connection_spec, loaded),
-                        trajectory=_trajectory_ref(planned, options.step),
+                        trajectory=trajectory_ref(planned, options.step),
                         nominal_duration=planned.trajectory.duration,
                         stats=planned.stats,
                         **_scales(job),
@@ -264,7 +253,7 @@ def compile_loaded(
                     technique=segment.plan.technique,
                     source=SourceRef(file=source.file, line=source.line, col=source.col),
                     behavior=behavior,
-                    trajectory=_trajectory_ref(planned, options.step),
+                    trajectory=trajectory_ref(planned, options.step),
                     tool=planned.tool,
                     nominal_duration=0.0 if wait else planned.trajectory.duration,
                     stats=planned.stats,

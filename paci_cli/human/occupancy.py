@@ -53,6 +53,8 @@ class VoxelGrid(StrictModel):
     voxels: list[Annotated[list[float], Field(min_length=5, max_length=5)]]
     samples: int = 0
     traces: int = 0
+    window: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None
+    """The time window [s] of the traces the grid was built from, if not the whole traces."""
 
     @field_validator("voxels")
     @classmethod
@@ -210,12 +212,14 @@ def build_grid(
     thresholds: list[float],
     rate: float = 10.0,
     exclude: tuple[str, ...] = (),
+    window: tuple[float, float] | None = None,
 ) -> dict[str, object]:
     """The voxel grid of the traces, as the data of an occupancy file.
 
     Per voxel: the fraction of sampled time it is occupied (over all traces together) and the
     mean length of its occupations [s]. A voxel is occupied at a sample when its centre lies
-    inside a part's capsule.
+    inside a part's capsule. With ``window`` (start, end) [s] only samples in that time window
+    of each trace count: the occupancy during the segment the volumes are for.
     """
     occupied: dict[tuple[int, int, int], list[int]] = {}
     samples_total = 0
@@ -223,11 +227,13 @@ def build_grid(
     runs: dict[tuple[int, int, int], list[float]] = {}
     for trace in traces:
         tracks = {n: t.arrays() for n, t in trace.parts.items() if n not in exclude}
-        steps = math.floor(trace.duration * rate) + 1
+        first = 0 if window is None else max(0, math.ceil(window[0] * rate))
+        last = math.floor(trace.duration * rate) if window is None else math.floor(window[1] * rate)
+        steps = max(0, last - first + 1)
         last_on: dict[tuple[int, int, int], int] = {}
         start_on: dict[tuple[int, int, int], int] = {}
         for s in range(steps):
-            t = s / rate
+            t = (first + s) / rate
             current: set[tuple[int, int, int]] = set()
             for times, starts, ends, radii in tracks.values():
                 i = int(np.searchsorted(times, t + 1e-9, side="right")) - 1
@@ -271,6 +277,7 @@ def build_grid(
         "thresholds": sorted(thresholds),
         "samples": samples_total,
         "traces": len(traces),
+        "window": list(window) if window is not None else None,
         "voxels": voxels,
     }
 
@@ -294,4 +301,6 @@ def write_grid(path: Path, grid: dict[str, object]) -> None:
     lines += [f"  - [{int(v[0])}, {int(v[1])}, {int(v[2])}, {v[3]}, {v[4]}]" for v in voxels]
     if not voxels:
         lines[-1] = "voxels: []"
+    if grid.get("window") is not None:
+        lines.insert(8, f"window: {grid['window']}")
     atomic_write_text(path, "\n".join(lines) + "\n")

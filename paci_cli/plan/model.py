@@ -152,6 +152,8 @@ class CandidateRef(_Model):
     expected: float = 0.0
     path_length: float = 0.0
     chosen: bool = False
+    trajectory: TrajectoryRef | None = None
+    """The candidate's trajectory (for ``paci hov check``)."""
 
 
 class SegmentRef(_Model):

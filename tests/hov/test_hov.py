@@ -26,7 +26,7 @@ segments:
     behavior: limited_time_stop
   - id: across
     plan: {{technique: {technique}, goal: {{joints: [45, 55, 60, 0, 65, 0]}}{volumes}}}
-    behavior: limited_time_stop
+    behavior: {{kind: limited_time_stop, reaction_distance: 0.05, inflation_radius: 0.03}}
 """
 BOX = """version: 1
 kind: boxes
@@ -140,3 +140,28 @@ def test_hov_build_and_show_commands(tmp_path):
     shown = runner.invoke(app, ["hov", "show", str(out)])
     assert shown.exit_code == 0 and "HOV p >= 0.1" in shown.stdout
     assert load_volumes(out).count > 0
+
+
+def test_hov_check_compares_every_candidate_with_simulation(tmp_path):
+    from paci_cli.api import check_hov, compile_task
+
+    plan = tmp_path / "hov.plan.json"
+    compile_task(EXAMPLES / "hov" / "task.yaml", plan)
+    held_out = [EXAMPLES / "hov" / f"trace{k:02d}.csv" for k in (5, 6)]
+    rows = check_hov(plan, "transfer-A-C", held_out)
+    assert rows and sum(r["chosen"] for r in rows) == 1 and sum(r["best"] for r in rows) == 1
+    for r in rows:
+        assert r["simulated"] >= r["nominal"] - 0.05
+        assert r["error"] == pytest.approx(
+            abs(r["predicted"] - r["simulated"]) / r["simulated"], abs=1e-3
+        )
+
+
+def test_a_window_counts_only_that_part_of_the_traces():
+    trace = load_trace(EXAMPLES / "traces" / "case3.csv")
+    whole = build_grid([trace], 0.04, [0.5], exclude=("torso",))
+    during = build_grid([trace], 0.04, [0.5], exclude=("torso",), window=(9.0, 20.0))
+    p_whole = {tuple(v[:3]): v[3] for v in whole["voxels"]}
+    p_during = {tuple(v[:3]): v[3] for v in during["voxels"]}
+    crossing = max(p_during, key=lambda k: p_during[k] if p_whole.get(k, 1) < 0.5 else -1)
+    assert p_during[crossing] > p_whole[crossing]
