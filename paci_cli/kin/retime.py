@@ -36,6 +36,11 @@ class SampledTrajectory(NamedTuple):
         """Time of the last sample [s]."""
         return float(self.t[-1])
 
+    @property
+    def step(self) -> float:
+        """Sample step [s] (1 for a single sample)."""
+        return float(self.t[1] - self.t[0]) if len(self.t) > 1 else 1.0
+
 
 @dataclass(frozen=True, slots=True)
 class RetimeOptions:

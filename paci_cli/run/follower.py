@@ -17,26 +17,11 @@ from typing import NamedTuple
 
 import numpy as np
 
+from paci_cli.kin.retime import SampledTrajectory
 from paci_cli.kin.robot import FloatArray
 
-
-class Reference(NamedTuple):
-    """A sampled trajectory: times [s] (fixed step), q [rad], qd [rad/s], qdd [rad/s²]."""
-
-    t: FloatArray
-    q: FloatArray
-    qd: FloatArray
-    qdd: FloatArray
-
-    @property
-    def duration(self) -> float:
-        """Time of the last sample [s]."""
-        return float(self.t[-1])
-
-    @property
-    def step(self) -> float:
-        """Sample step [s] (1 for a single sample)."""
-        return float(self.t[1] - self.t[0]) if len(self.t) > 1 else 1.0
+Reference = SampledTrajectory
+"""A path the robot follows: times [s] at a fixed step, q [rad], qd [rad/s], qdd [rad/s²]."""
 
 
 class Command(NamedTuple):
