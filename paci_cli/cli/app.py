@@ -6,6 +6,7 @@ import typer
 
 from paci_cli import __version__
 from paci_cli.cli import (
+    author,
     compare,
     compile,
     hov,
@@ -52,6 +53,9 @@ app.command()(compare.compare)
 app.command()(sweep.sweep)
 app.command()(report.report)
 app.command(name="send-edo")(send_edo.send_edo)
+app.command()(author.new)
+app.command()(author.edit)
+app.command()(author.segments)
 app.add_typer(plan.app, name="plan")
 app.add_typer(hov.app, name="hov")
 app.command()(schema.schema)

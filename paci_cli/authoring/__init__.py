@@ -1,0 +1,1 @@
+"""Guided authoring of task files: paci new, paci edit, paci segments."""

@@ -1,0 +1,41 @@
+# paci edit examples/customization_a.yaml --as B.yaml --answers tests/authoring/answers_b.yaml
+# derives customization B from A (paper §6): the answers, in the order paci asks.
+- customization-b     # name of the derived task
+- location            # edit: set a location
+- C                   #   name
+- 0.38 0.15 0.06      #   position [m]
+- 0 180 21.5          #   roll pitch yaw [deg]
+- modify              # edit: modify a segment
+- approach-A
+- ""                  #   id: keep
+- user_defined        #   technique
+- location            #   goal as
+- D
+- 0 0 0.10            #   offset [m]
+- RRTConnect
+- "1"                 #   velocity scale
+- limited_time_stop
+- ""                  #   no cost overrides
+- modify
+- descend-A
+- ""
+- relevant_trajectory
+- "1"                 #   one waypoint
+- location
+- D
+- 0 0 0
+- "0.5"
+- robot_trajectory_restrictive
+- ""
+- modify
+- lift-A
+- ""
+- relevant_trajectory
+- "1"
+- location
+- D
+- 0 0 0.10
+- "1"
+- robot_trajectory_non_restrictive
+- ""
+- save
