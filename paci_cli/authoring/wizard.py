@@ -137,18 +137,23 @@ class Wizard:
             self.asker.say(f"{name} is not usable: " + "; ".join(found))
 
     def target(self, prompt: str) -> dict[str, Any]:
-        """A goal or waypoint: a location (optionally offset) or joints."""
+        """A goal or waypoint: a named location (optionally offset), a tool pose, or joints."""
         names = list(self.data.get("scene", {}).get("locations", {}))
-        kind = self.asker.choice(
-            f"{prompt}: as", ["location", "joints"], "location" if names else "joints"
-        )
+        kinds = ["location", "pose", "joints"] if names else ["pose", "joints"]
+        kind = self.asker.choice(f"{prompt}: as", kinds, kinds[0])
+        unit = "deg" if self.deg else "rad"
         if kind == "location":
             name = self.asker.choice(f"{prompt}: location", names)
             offset = _vector(
                 self.asker.text(f"{prompt}: offset dx dy dz [m]", "0 0 0", _numbers(3))
             )
             return {"location": name, **({"offset": offset} if any(offset) else {})}
-        unit = "deg" if self.deg else "rad"
+        if kind == "pose":
+            xyz = _vector(self.asker.text(f"{prompt}: position x y z [m]", check=_numbers(3)))
+            rpy = _vector(
+                self.asker.text(f"{prompt}: orientation roll pitch yaw [{unit}]", check=_numbers(3))
+            )
+            return {"pose": {"xyz": xyz, "rpy": rpy}}
         return {"joints": _vector(self.asker.text(f"{prompt}: joints [{unit}]", check=_numbers(6)))}
 
     def segment(self, existing: dict[str, Any] | None = None) -> dict[str, Any] | None:
@@ -173,6 +178,9 @@ class Wizard:
             elif technique == "relevant_trajectory":
                 count = int(self.asker.text(f"{sid}: how many waypoints", "1", _number(0, 50)))
                 plan["waypoints"] = [self.target(f"{sid}: waypoint {k + 1}") for k in range(count)]
+                legs = self.asker.choice(f"{sid}: legs", ["auto", "joint", "cartesian"], "auto")
+                if legs != "auto":
+                    plan["interpolation"] = legs
             else:
                 action = self.asker.choice(f"{sid}: action", ["open", "close", "wait"])
                 plan["action"] = action
@@ -181,9 +189,12 @@ class Wizard:
                         float(self.asker.text(f"{sid}: width [mm]", check=_number(0, 80))) / 1000.0
                     )
             if technique != "tool_operation":
-                scale = float(self.asker.text(f"{sid}: velocity scale (0, 1]", "1", _number(0, 1)))
-                if scale != 1.0:
-                    plan["velocity_scale"] = scale
+                for factor in ("velocity", "acceleration"):
+                    scale = float(
+                        self.asker.text(f"{sid}: {factor} scale (0, 1]", "1", _number(0, 1))
+                    )
+                    if scale != 1.0:
+                        plan[f"{factor}_scale"] = scale
             if technique == "tool_operation" and plan["action"] == "wait":
                 behavior: Any = "human_contact"
                 self.asker.say(f"{sid}: a wait is supervised by human_contact")

@@ -14,6 +14,7 @@
 - 0 0 0.10            #   offset [m]
 - RRTConnect
 - "1"                 #   velocity scale
+- "1"                 #   acceleration scale
 - limited_time_stop
 - ""                  #   no cost overrides
 - modify
@@ -24,7 +25,9 @@
 - location
 - D
 - 0 0 0
+- auto                #   legs: a straight tool line to a location
 - "0.5"
+- "1"
 - robot_trajectory_restrictive
 - ""
 - modify
@@ -35,6 +38,8 @@
 - location
 - D
 - 0 0 0.10
+- auto
+- "1"
 - "1"
 - robot_trajectory_non_restrictive
 - ""

@@ -39,6 +39,7 @@ SESSION = [
     ("approach: goal: offset", "0 0 0.1"),
     ("approach: planner", "RRTConnect"),
     ("approach: velocity scale", "1"),
+    ("approach: acceleration scale", "0.8"),
     ("approach: behaviour", "limited_time_stop"),
     ("approach: cost overrides", ""),
     ("segment id", "grip"),
