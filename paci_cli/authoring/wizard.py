@@ -267,10 +267,11 @@ def plain(value: Any) -> Any:
 
 def edit_task(
     asker: Asker, data: dict[str, Any], folder: Path, plan: bool = False
-) -> dict[str, Any]:
-    """An edit session over ``data`` (list, add, modify, delete, move, location); the result."""
-    from paci_cli.errors import Diagnostic, UserError
+) -> dict[str, Any] | None:
+    """An edit session over ``data`` (list, add, modify, delete, move, location).
 
+    Returns the edited task on ``save``, None on ``quit``.
+    """
     data = copy.deepcopy(data)
     wizard = Wizard(asker, data, folder, plan)
     while True:
@@ -318,15 +319,19 @@ def edit_task(
                 continue
             return data
         else:
-            raise UserError("quit", [Diagnostic("paci edit", 0, 0, "value", "left without saving")])
+            return None
 
 
 def derived(
-    original: dict[str, Any], edited: dict[str, Any], parent: str, name: str | None = None
+    original: dict[str, Any],
+    edited: dict[str, Any],
+    parent: str,
+    name: str | None = None,
+    description: str | None = None,
 ) -> dict[str, Any]:
     """A task that ``extends`` ``parent`` and holds only what ``edited`` changes in ``original``.
 
-    ``name`` names the derived task (default: the edited task's name).
+    ``name`` and ``description`` are the derived task's (default: the edited task's).
 
     Raises:
         UserError: a deleted or reordered segment (``extends`` cannot express it).
@@ -350,7 +355,9 @@ def derived(
             ],
         )
     out: dict[str, Any] = {"version": 1, "name": name or edited["name"], "extends": parent}
-    if edited.get("description") != original.get("description") and edited.get("description"):
+    if description:
+        out["description"] = description
+    elif edited.get("description") != original.get("description") and edited.get("description"):
         out["description"] = edited["description"]
     for key in ("robot", "defaults"):
         if edited.get(key) != original.get(key) and key in edited:

@@ -68,10 +68,14 @@ def edit(
     merged, _ = load_task_data(task, str(task))
     original = plain(merged)
     asker = _asker(answers)
-    name = (
-        asker.text("name of the derived task", save_as.stem.replace("_", "-")) if save_as else None
-    )
+    name = description = None
+    if save_as is not None:
+        name = asker.text("name of the derived task", save_as.stem.replace("_", "-"))
+        description = asker.text("its description (empty: the original's)") or None
     edited = edit_task(asker, original, task.parent.resolve(), plan)
+    if edited is None:
+        print("quit: nothing saved")
+        return
     if save_as is None:
         try:
             own = load_yaml_file(task, str(task))
@@ -83,7 +87,7 @@ def edit(
         print(f"saved {task}")
         return
     parent = os.path.relpath(task.resolve(), save_as.resolve().parent)
-    atomic_write_text(save_as, dump_task(derived(original, edited, parent, name)))
+    atomic_write_text(save_as, dump_task(derived(original, edited, parent, name, description)))
     print(f"saved {save_as} (extends {parent})")
 
 

@@ -1,6 +1,7 @@
 # paci edit examples/customization_a.yaml --as B.yaml --answers tests/authoring/answers_b.yaml
 # derives customization B from A (paper §6): the answers, in the order paci asks.
 - customization-b     # name of the derived task
+- Customization A with the first component taken from D and C moved.
 - location            # edit: set a location
 - C                   #   name
 - 0.38 0.15 0.06      #   position [m]

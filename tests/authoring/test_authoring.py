@@ -126,12 +126,11 @@ def test_a_wrong_answer_is_located_in_the_answers_file(tmp_path: Path) -> None:
 
 
 def resolved(path: Path) -> dict[str, object]:
-    """The resolved task of a file, without its name and descriptions."""
+    """The resolved task of a file, without ``extends`` and the segments' descriptions."""
     from paci_cli.spec.load import load_task
 
     data = load_task(path, str(path)).task.model_dump(mode="json")
-    for key in ("name", "description", "extends"):
-        data.pop(key, None)
+    data.pop("extends", None)
     for segment in data["segments"]:
         segment.pop("description", None)
     return data
@@ -169,6 +168,15 @@ def test_edit_in_place_moves_and_deletes_segments(tmp_path: Path) -> None:
     result = runner.invoke(app, ["edit", str(task), "--answers", str(answers)])
     assert result.exit_code == 0, result.output
     assert [s["id"] for s in yaml.safe_load(task.read_text())["segments"]] == ["grip"]
+
+
+def test_quit_saves_nothing(tmp_path: Path) -> None:
+    task = tmp_path / "task.yaml"
+    task.write_text(GOLDEN.read_text())
+    answers = write(tmp_path, "answers.yaml", yaml.safe_dump(["delete", "approach", "quit"]))
+    result = runner.invoke(app, ["edit", str(task), "--answers", str(answers)])
+    assert result.exit_code == 0, result.output
+    assert task.read_text() == GOLDEN.read_text()
 
 
 def test_a_derived_task_cannot_reorder_the_original() -> None:
