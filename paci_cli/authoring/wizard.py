@@ -71,6 +71,7 @@ class Wizard:
         self.data = data
         self.folder = folder
         self.plan = plan
+        self._warned: set[str] = set()
 
     @property
     def deg(self) -> bool:
@@ -93,7 +94,8 @@ class Wizard:
             report = validate_task_file(Path(name), "the task")
             diagnostics = [d for d in report.diagnostics if d.severity == "error"]
             for warning in report.diagnostics:
-                if warning.severity == "warning":
+                if warning.severity == "warning" and warning.message not in self._warned:
+                    self._warned.add(warning.message)
                     self.asker.say(f"warning: {warning.message}")
             if plan and report.ok:
                 try:
@@ -121,16 +123,17 @@ class Wizard:
                     _numbers(3),
                 )
             )
+            # The location is checked as the goal of a probe segment: reachable, free, in limits.
+            probe = {
+                "id": "check-location",
+                "plan": {"technique": "user_defined", "goal": {"location": name}},
+                "behavior": "limited_time_stop",
+            }
             trial = copy.deepcopy(self.data)
             trial["scene"]["locations"][name] = {"xyz": xyz, "rpy": rpy}
-            trial.setdefault("segments", []).append(
-                {
-                    "id": "check-location",
-                    "plan": {"technique": "user_defined", "goal": {"location": name}},
-                    "behavior": "limited_time_stop",
-                }
-            )
-            found = [p for p in self.problems(trial) if "check-location" in p or name in p]
+            trial.setdefault("segments", []).append(probe)
+            known = set(self.problems(self.data))  # what was wrong before this location
+            found = [p for p in self.problems(trial) if p not in known]
             if not found:
                 locations[name] = {"xyz": xyz, "rpy": rpy}
                 return name, locations[name]
