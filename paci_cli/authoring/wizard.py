@@ -166,6 +166,8 @@ class Wizard:
             sid = self.asker.text("segment id (empty: done)", default_id)
             if not sid:
                 return None
+            old_text = str((existing or {}).get("description", ""))
+            description = self.asker.text(f"{sid}: description (empty: none)", old_text)
             current = (existing or {}).get("plan", {}).get("technique")
             technique = self.asker.choice(
                 f"{sid}: technique", TECHNIQUES, current or "user_defined"
@@ -212,7 +214,10 @@ class Wizard:
                         controller, _, term = key.partition(".")
                         table.setdefault(controller, {})[term] = float(value)
                     behavior = {"kind": kind, "costs": table}
-            entry = {"id": sid, "plan": plan, "behavior": behavior}
+            entry: dict[str, Any] = {"id": sid}
+            if description:
+                entry["description"] = description
+            entry |= {"plan": plan, "behavior": behavior}
             trial = copy.deepcopy(self.data)
             segments = trial.setdefault("segments", [])
             if existing is not None:

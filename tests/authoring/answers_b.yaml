@@ -9,6 +9,7 @@
 - modify              # edit: modify a segment
 - approach-A
 - ""                  #   id: keep
+- The first component now comes from D.
 - user_defined        #   technique
 - location            #   goal as
 - D
@@ -21,6 +22,7 @@
 - modify
 - descend-A
 - ""
+- ""                  #   description: keep (none)
 - relevant_trajectory
 - "1"                 #   one waypoint
 - location
@@ -33,6 +35,7 @@
 - ""
 - modify
 - lift-A
+- ""
 - ""
 - relevant_trajectory
 - "1"

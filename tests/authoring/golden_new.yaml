@@ -13,6 +13,7 @@ scene:
 segments:
   # 1. user_defined, limited_time_stop
   - id: approach
+    description: Above the part, tool down.
     plan: {technique: user_defined, goal: {location: P, offset: [0.0, 0.0, 0.1]}, acceleration_scale: 0.8}
     behavior: limited_time_stop
   # 2. tool_operation, robot_trajectory_restrictive

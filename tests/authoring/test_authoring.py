@@ -33,6 +33,7 @@ SESSION = [
     ("P: orientation", "0 180 0"),
     ("location name", ""),
     ("segment id", "approach"),
+    ("approach: description", "Above the part, tool down."),
     ("approach: technique", "user_defined"),
     ("approach: goal: as", "location"),
     ("approach: goal: location", "P"),
@@ -43,6 +44,7 @@ SESSION = [
     ("approach: behaviour", "limited_time_stop"),
     ("approach: cost overrides", ""),
     ("segment id", "grip"),
+    ("grip: description", ""),
     ("grip: technique", "tool_operation"),
     ("grip: action", "close"),
     ("grip: width", "28"),
@@ -92,7 +94,8 @@ def test_answers_file_takes_the_same_path_as_the_prompts(tmp_path: Path) -> None
 
 def test_ctrl_c_mid_session_leaves_no_file(tmp_path: Path) -> None:
     child = spawn("new task.yaml", tmp_path)
-    for prompt, text in SESSION[:12]:
+    stop = [prompt for prompt, _ in SESSION].index("approach: goal: offset")
+    for prompt, text in SESSION[:stop]:
         type_answer(child, prompt, text)
     child.expect_exact("approach: goal: offset")
     child.sendcontrol("c")
@@ -115,24 +118,22 @@ def test_unusable_location_is_asked_again(tmp_path: Path) -> None:
 
 def test_a_wrong_answer_is_located_in_the_answers_file(tmp_path: Path) -> None:
     answers = [text for _, text in SESSION]
-    answers[9] = "teleport"  # the technique of the first segment
+    answers[10] = "teleport"  # the technique of the first segment
     path = write(tmp_path, "answers.yaml", yaml.safe_dump(answers))
     result = runner.invoke(app, ["new", str(tmp_path / "task.yaml"), "--answers", str(path)])
     assert result.exit_code == 1
     assert (
-        f"{path}:10:3: error[value]: answer 10 (approach: technique): 'teleport'" in result.output
+        f"{path}:11:3: error[value]: answer 11 (approach: technique): 'teleport'" in result.output
     )
     assert not (tmp_path / "task.yaml").exists()
 
 
 def resolved(path: Path) -> dict[str, object]:
-    """The resolved task of a file, without ``extends`` and the segments' descriptions."""
+    """The resolved task of a file, without ``extends``."""
     from paci_cli.spec.load import load_task
 
     data = load_task(path, str(path)).task.model_dump(mode="json")
     data.pop("extends", None)
-    for segment in data["segments"]:
-        segment.pop("description", None)
     return data
 
 
