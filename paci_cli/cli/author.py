@@ -82,7 +82,10 @@ def edit(
         except YamlLoadError as exc:
             raise TaskFileError(str(task), exc.diagnostics) from None
         if isinstance(own, dict) and own.get("extends"):
-            edited = derived(original, edited, str(own["extends"]))
+            # keep it a derived task: its differences from the parent, old and new
+            parent_file = str(own["extends"])
+            parent_data, _ = load_task_data(task.parent / parent_file, parent_file)
+            edited = derived(plain(parent_data), edited, parent_file)
         atomic_write_text(task, dump_task(edited))
         print(f"saved {task}")
         return

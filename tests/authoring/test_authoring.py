@@ -171,6 +171,17 @@ def test_edit_in_place_moves_and_deletes_segments(tmp_path: Path) -> None:
     assert [s["id"] for s in yaml.safe_load(task.read_text())["segments"]] == ["grip"]
 
 
+def test_editing_a_derived_task_in_place_keeps_its_differences(tmp_path: Path) -> None:
+    for name in ("customization_a.yaml", "customization_b.yaml"):
+        shutil.copy(EXAMPLES / name, tmp_path / name)
+    task = tmp_path / "customization_b.yaml"
+    answers = write(tmp_path, "answers.yaml", yaml.safe_dump(["save"]))
+    result = runner.invoke(app, ["edit", str(task), "--answers", str(answers)])
+    assert result.exit_code == 0, result.output
+    assert yaml.safe_load(task.read_text())["extends"] == "customization_a.yaml"
+    assert resolved(task) == resolved(EXAMPLES / "customization_b.yaml")
+
+
 def test_quit_saves_nothing(tmp_path: Path) -> None:
     task = tmp_path / "task.yaml"
     task.write_text(GOLDEN.read_text())
