@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -197,27 +197,17 @@ def run_plan_files(
     Raises:
         PlanFileError, TraceFileError: bad inputs (nothing is run).
     """
-    from paci_cli.backends.sim import SimBackend
-    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
+    from paci_cli.human.sensor import SensorOptions
     from paci_cli.human.trace import load_trace
-    from paci_cli.run.loop import RunOptions, run_plan
+    from paci_cli.run.loop import simulate
     from paci_cli.run.recorder import RunRecorder
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
     trace = load_trace(trace_path, str(trace_path))
-    sensor = EmulatedSensor(trace, sensor_options or SensorOptions())
     recorder = RunRecorder(out, robot.joint_names) if out is not None else None
-    return run_plan(
-        plan,
-        robot,
-        sensor,
-        trace.estops(),
-        trace.confirms(),
-        SimBackend(),
-        options or RunOptions(),
-        recorder,
-        on_cycle,
+    return simulate(
+        plan, robot, trace, sensor_options or SensorOptions(), options, recorder, on_cycle
     )
 
 
@@ -366,37 +356,25 @@ def run_sweep(
         if on_row is not None:
             on_row(row, count[0], total)
 
-    def finish() -> list[Path]:
+    def finish() -> tuple[list[dict[str, Any]], list[Path]]:
+        """Summary and plot of every row finished so far."""
         results.close()
-        rows = read_rows(out / "results.csv")
-        summary = summarize(rows, axes.names, extra)
+        summary = summarize(read_rows(out / "results.csv"), axes.names, extra)
         write_summary(out / "summary.csv", summary)
         files = [out / "results.csv", out / "summary.csv"]
         if summary:
             files += plot_sweep(
                 summary, out / "execution_time", f"{plan.task.name}: {', '.join(segments)}"
             )
-        return files
+        return summary, files
 
     try:
         (executor or InProcess()).run(jobs, record)
     except KeyboardInterrupt:
         finish()
         raise
-    files = finish()
-    summary = summarize(read_rows(out / "results.csv"), axes.names, extra)
-    terms = {
-        "s_p": sp.total,
-        "human": sp.human,
-        "robot_reaction": sp.robot_reaction,
-        "robot_stopping": sp.robot_stopping,
-        "intrusion": sp.intrusion,
-        "sensor": sp.sensor,
-        "robot_position": sp.robot_position,
-        "reaction_time": sp.reaction_time,
-        "stopping_time": sp.stopping_time,
-        "robot_speed": sp.robot_speed,
-    }
+    summary, files = finish()
+    terms = {"s_p": sp.total, **asdict(sp)}
     return SweepResult(summary, files, count[0], skipped, terms)
 
 

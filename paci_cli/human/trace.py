@@ -231,6 +231,29 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
     return HumanTrace(parts=parts, events=events, duration=duration, source=name)
 
 
+def trace_from_rows(
+    rows: list[tuple[float, str, tuple[float, ...], float, str]], source: str = "synthetic"
+) -> HumanTrace:
+    """The trace of rows (time, part, (x1, y1, z1, x2, y2, z2), radius, event), in memory.
+
+    The rows are trusted (they come from :func:`paci_cli.human.synth.synthesize`); a file
+    goes through :func:`load_trace`, which checks every row.
+    """
+    parts: dict[str, PartTrack] = {}
+    events: list[TraceEvent] = []
+    for t, part, coords, radius, event in rows:
+        if event:
+            events.append(TraceEvent(t, event))
+            continue
+        track = parts.setdefault(part, PartTrack(part))
+        track.times.append(t)
+        track.starts.append((coords[0], coords[1], coords[2]))
+        track.ends.append((coords[3], coords[4], coords[5]))
+        track.radii.append(radius)
+    duration = max(0.0, rows[-1][0]) if rows else 0.0
+    return HumanTrace(parts=parts, events=events, duration=duration, source=source)
+
+
 def write_trace(path: Path, rows: list[tuple[float, str, tuple[float, ...], float, str]]) -> None:
     """Write rows (time, part, (x1, y1, z1, x2, y2, z2), radius, event) atomically."""
     import io

@@ -21,7 +21,8 @@ import numpy as np
 from paci_cli.backends.base import RobotBackend
 from paci_cli.behaviors import BEHAVIORS
 from paci_cli.errors import Diagnostic, UserError
-from paci_cli.human.sensor import Sensor, SensorReading
+from paci_cli.human.sensor import Sensor, SensorOptions, SensorReading
+from paci_cli.human.trace import HumanTrace
 from paci_cli.kin.collision import DistanceQuery, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.plan.model import BehaviorRef, CostRef, Plan
@@ -400,3 +401,29 @@ def run_plan(
         recorder.finish(summary)
     backend.close()
     return RunResult(status, summary, context.events, context)
+
+
+def simulate(
+    plan: Plan,
+    robot: RobotModel,
+    trace: HumanTrace,
+    sensor_options: SensorOptions,
+    options: RunOptions | None = None,
+    recorder: RunRecorder | None = None,
+    on_cycle: Callable[[float, SegmentRun, float], None] | None = None,
+) -> RunResult:
+    """Run a plan on the simulated robot against a trace seen through the emulated sensor."""
+    from paci_cli.backends.sim import SimBackend
+    from paci_cli.human.sensor import EmulatedSensor
+
+    return run_plan(
+        plan,
+        robot,
+        EmulatedSensor(trace, sensor_options),
+        trace.estops(),
+        trace.confirms(),
+        SimBackend(),
+        options,
+        recorder,
+        on_cycle,
+    )

@@ -149,7 +149,7 @@ def prepare(scenario: Scenario) -> tuple[Plan, Any, Any]:
     """The scenario's plan (restricted to its segments), robot and trace, once per process."""
     from paci_cli.api import read_plan, robot_for_plan
     from paci_cli.human.synth import synthesize
-    from paci_cli.human.trace import HumanTrace, PartTrack, TraceEvent, load_trace
+    from paci_cli.human.trace import load_trace, trace_from_rows
 
     plan = read_plan(Path(scenario.plan))
     robot = robot_for_plan(plan, scenario.plan)
@@ -158,48 +158,25 @@ def prepare(scenario: Scenario) -> tuple[Plan, Any, Any]:
         trace = load_trace(Path(scenario.trace))
     else:
         rows = synthesize(part, robot, scenario.obstruction, confirm_after=scenario.confirm_after)
-        parts: dict[str, PartTrack] = {}
-        events = []
-        for t, name, coords, radius, event in rows:
-            if event:
-                events.append(TraceEvent(t, event))
-                continue
-            track = parts.setdefault(name, PartTrack(name))
-            track.times.append(t)
-            track.starts.append(tuple(coords[:3]))  # type: ignore[arg-type]
-            track.ends.append(tuple(coords[3:]))  # type: ignore[arg-type]
-            track.radii.append(radius)
-        trace = HumanTrace(parts=parts, events=events, duration=rows[-1][0], source="synthetic")
+        trace = trace_from_rows(rows)
     return part, robot, trace
 
 
 def execute(job: Job) -> dict[str, Any]:
     """Run one execution and return its results row."""
-    from paci_cli.backends.sim import SimBackend
-    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
-    from paci_cli.run.loop import RunOptions, run_plan
+    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.run.loop import RunOptions, simulate
 
     scenario = job.scenario
     base, robot, trace = prepare(scenario)
-    plan = at_point(base, job.values)
-    sensor = EmulatedSensor(
-        trace,
-        SensorOptions(
-            rate=scenario.sensor_rate,
-            noise=scenario.sensor_noise,
-            latency=scenario.sensor_latency,
-            seed=job.seed,
-        ),
+    sensing = SensorOptions(
+        rate=scenario.sensor_rate,
+        noise=scenario.sensor_noise,
+        latency=scenario.sensor_latency,
+        seed=job.seed,
     )
-    result = run_plan(
-        plan,
-        robot,
-        sensor,
-        trace.estops(),
-        trace.confirms(),
-        SimBackend(),
-        RunOptions(rate=scenario.rate, seed=job.seed, confirm_after=scenario.confirm_after),
-    )
+    options = RunOptions(rate=scenario.rate, seed=job.seed, confirm_after=scenario.confirm_after)
+    result = simulate(at_point(base, job.values), robot, trace, sensing, options)
     if result.status == "interrupted":  # Ctrl-C inside the run: not a finished execution
         raise KeyboardInterrupt
     segments = result.summary["segments"]

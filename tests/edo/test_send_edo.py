@@ -10,17 +10,14 @@ from paci_cli.api import send_to_edo
 from paci_cli.backends.edo import EdoError, EdoOptions
 from paci_cli.plan.io import write_plan
 from tests.edo.emulator import Emulator
-from tests.run.helpers import example_plan
+from tests.run.helpers import example_plan, example_plan_file
 
 FAST = EdoOptions(received_timeout=0.5, executed_margin=1.0, state_timeout=2.0)
 
 
 @pytest.fixture(scope="module")
-def plan_file(tmp_path_factory):
-    plan, _ = example_plan()
-    path = tmp_path_factory.mktemp("edo") / "a.plan.json"
-    write_plan(plan, path)
-    return path
+def plan_file():
+    return example_plan_file()
 
 
 def _send(plan_file, emulator, **kw):

@@ -44,16 +44,26 @@ def run_case(
 
 
 @functools.cache
-def example_plan():
-    """Customization A compiled once per test process (no fixture: hypothesis reprs stay short)."""
+def example_plan_file():
+    """Customization A compiled once per test process; the plan file (read it, never change it)."""
     import tempfile
     from pathlib import Path
 
-    from paci_cli.api import compile_task, robot_for_plan
+    from paci_cli.api import compile_task
     from tests.conftest import EXAMPLES
 
     out = Path(tempfile.mkdtemp()) / "a.plan.json"
-    plan = compile_task(EXAMPLES / "customization_a.yaml", out)
+    compile_task(EXAMPLES / "customization_a.yaml", out)
+    return out
+
+
+@functools.cache
+def example_plan():
+    """The plan of :func:`example_plan_file` and its robot (no fixture: hypothesis reprs stay short)."""
+    from paci_cli.api import read_plan, robot_for_plan
+
+    out = example_plan_file()
+    plan = read_plan(out)
     return plan, robot_for_plan(plan, str(out))
 
 

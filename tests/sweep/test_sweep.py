@@ -25,15 +25,10 @@ GRID = ["d=0.05", "R=0.05,0.1"]
 
 
 @pytest.fixture(scope="module")
-def plan_file(tmp_path_factory):
-    from tests.run.helpers import example_plan
+def plan_file():
+    from tests.run.helpers import example_plan_file
 
-    plan, _ = example_plan()
-    path = tmp_path_factory.mktemp("plan") / "a.plan.json"
-    from paci_cli.plan.io import write_plan
-
-    write_plan(plan, path)
-    return path
+    return example_plan_file()
 
 
 def _table(path):
