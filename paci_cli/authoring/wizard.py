@@ -132,8 +132,10 @@ class Wizard:
             trial = copy.deepcopy(self.data)
             trial["scene"]["locations"][name] = {"xyz": xyz, "rpy": rpy}
             trial.setdefault("segments", []).append(probe)
-            known = set(self.problems(self.data))  # what was wrong before this location
-            found = [p for p in self.problems(trial) if p not in known]
+            found = self.problems(trial)
+            if found:  # only what this location adds to what was wrong before it
+                known = set(self.problems(self.data))
+                found = [p for p in found if p not in known]
             if not found:
                 locations[name] = {"xyz": xyz, "rpy": rpy}
                 return name, locations[name]
