@@ -249,6 +249,7 @@ def bench_sweep() -> dict[str, object]:
     from paci_cli.api import compile_task, run_sweep
     from paci_cli.human.synth import Obstruction
     from paci_cli.sweep.executors import InProcess, ProcessPool
+    from paci_cli.sweep.study import SweepOptions
 
     tmp = Path(tempfile.mkdtemp())
     plan = tmp / "a.plan.json"
@@ -258,12 +259,9 @@ def bench_sweep() -> dict[str, object]:
     began = time.perf_counter()
     run_sweep(
         plan,
-        ["transfer-A-C"],
-        paper,
         tmp / "paper",
-        repeats=20,
-        obstruction=long,
-        executor=ProcessPool(2),
+        SweepOptions(segments=("transfer-A-C",), grid=tuple(paper), repeats=20, obstruction=long),
+        ProcessPool(2),
     )
     wall = time.perf_counter() - began
     subset = ["d=0.02:0.10:5", "R=0.05:0.25:9"]
@@ -272,12 +270,11 @@ def bench_sweep() -> dict[str, object]:
         began = time.perf_counter()
         run_sweep(
             plan,
-            ["transfer-A-C"],
-            subset,
             tmp / f"w{workers}",
-            repeats=2,
-            obstruction=long,
-            executor=executor,
+            SweepOptions(
+                segments=("transfer-A-C",), grid=tuple(subset), repeats=2, obstruction=long
+            ),
+            executor,
         )
         timings[workers] = time.perf_counter() - began
     return {

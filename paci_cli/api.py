@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -16,6 +16,8 @@ from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
     from paci_cli.plan.model import Plan
+    from paci_cli.sweep.executors import Executor
+    from paci_cli.sweep.study import SweepOptions, SweepResult
 
 
 @dataclass
@@ -166,19 +168,9 @@ def read_plan(path: Path, display: str | None = None) -> Plan:
 
 def robot_for_plan(plan: Plan, display: str) -> Any:
     """Load the robot a plan was compiled for; refuse it if the model changed since."""
-    from paci_cli.errors import RobotModelError
-    from paci_cli.kin.robot import load_robot
-    from paci_cli.plan.io import check_robot
-    from paci_cli.robots import RobotDescription
+    from paci_cli.plan.robot import robot_for_plan as _robot
 
-    try:
-        robot = load_robot(RobotDescription.model_validate(plan.robot.description))
-    except RobotModelError as exc:
-        from paci_cli.errors import PlanFileError
-
-        raise PlanFileError(str(exc), [Diagnostic(display, 0, 0, "plan-file", str(exc))]) from None
-    check_robot(plan, robot.name, robot.sha256, display)
-    return robot
+    return _robot(plan, display)
 
 
 def run_plan_files(
@@ -223,159 +215,27 @@ def synthesize_trace(plan_path: Path, out: Path, obstruction: Any = None, **sett
     return len(rows)
 
 
-@dataclass
-class SweepResult:
-    """The outcome of a sweep: the summary per grid point and the files written."""
-
-    summary: list[dict[str, Any]]
-    files: list[Path]
-    executed: int
-    skipped: int
-    separation: dict[str, float]
-
-
 def run_sweep(
     plan_path: Path,
-    segments: list[str],
-    grid: list[str],
     out: Path,
-    repeats: int = 20,
-    seed: int = 0,
-    human: Path | None = None,
-    obstruction: Any = None,
-    resume: bool = False,
-    executor: Any = None,
-    sensor_rate: float = 5.0,
-    sensor_noise: float = 0.01,
-    sensor_latency: float = 0.0,
-    rate: float = 100.0,
-    confirm_after: float = 2.0,
-    separation: Any = None,
+    options: SweepOptions,
+    executor: Executor | None = None,
     on_row: Callable[[dict[str, Any], int, int], None] | None = None,
 ) -> SweepResult:
-    """Run a parameter study (see :mod:`paci_cli.sweep`) and write results, summary, plot.
+    """Run a parameter study (see :mod:`paci_cli.sweep.study`); write results, summary, plot.
 
-    Rows are appended to ``out/results.csv`` as executions finish; with ``resume`` finished
-    (point, repeat) pairs are skipped. Interrupted (KeyboardInterrupt), it keeps every finished
-    row, writes the summary of what is done, and re-raises.
+    Rows are appended to ``out/results.csv`` as executions finish; with ``options.resume``
+    the finished executions of the same sweep are kept (another sweep's folder is refused).
+    Interrupted (KeyboardInterrupt), it keeps every finished row, writes the summary of what is
+    done, and re-raises.
 
     Raises:
-        UserError: bad grid, segments, or a grid point with d <= 0.
+        UserError: bad grid, segments, human, resume folder, or a grid point a task file would
+            refuse.
     """
-    from paci_cli.sweep.execution import (
-        ROW_COLUMNS,
-        Job,
-        Scenario,
-        at_point,
-        job_seed,
-        subplan,
-        tcp_speed_profile,
-    )
-    from paci_cli.sweep.executors import InProcess
-    from paci_cli.sweep.grid import Grid, distances_of, parse_axis
-    from paci_cli.sweep.plot import plot_sweep
-    from paci_cli.sweep.results import ResultsFile, read_rows, summarize, write_summary
-    from paci_cli.sweep.separation import SeparationParameters, protective_distance
+    from paci_cli.sweep.study import run_study
 
-    if repeats < 1:
-        raise UserError(
-            "repeats", [Diagnostic("--repeats", 0, 0, "sweep-grid", "--repeats must be >= 1")]
-        )
-    plan = read_plan(plan_path, str(plan_path))
-    robot = robot_for_plan(plan, str(plan_path))
-    part = subplan(plan, tuple(segments))
-    axes = Grid([parse_axis(g) for g in grid])
-    points = axes.points()
-    for values in points:
-        at_point(part, values)  # refuses d <= 0 before anything runs
-    used = {c for s in part.segments for c in s.behavior.controllers}
-    for name in axes.names:
-        if name.startswith("costs.") and name.split(".")[1] not in used:
-            raise UserError(
-                f"no controller {name.split('.')[1]!r}",
-                [
-                    Diagnostic(
-                        "--grid",
-                        0,
-                        0,
-                        "sweep-grid",
-                        f"--grid {name}: no swept segment's behaviour uses controller "
-                        f"{name.split('.')[1]!r}",
-                        "controllers here: " + ", ".join(sorted(used)),
-                    )
-                ],
-            )
-    speed, stop_time = tcp_speed_profile(part, robot)
-    sp = protective_distance(
-        separation or SeparationParameters(),
-        speed,
-        stop_time,
-        sensor_rate,
-        sensor_latency,
-        sensor_noise,
-        rate,
-    )
-    b = part.segments[0].behavior
-    base = {
-        "reaction": b.reaction_distance,
-        "inflation": b.inflation_radius,
-        "emergency": b.emergency_distance,
-        "alert": b.alert_distance,
-    }
-    extra = {}
-    for index, values in enumerate(points):
-        t = distances_of(values, base)["reaction"]
-        extra[index] = {"t": round(t, 6), "s_p": round(sp.total, 4), "below_sp": t < sp.total}
-    scenario = Scenario(
-        plan=str(plan_path.resolve()),
-        segments=tuple(segments),
-        trace=str(human.resolve()) if human is not None else None,
-        obstruction=obstruction,
-        sensor_rate=sensor_rate,
-        sensor_noise=sensor_noise,
-        sensor_latency=sensor_latency,
-        rate=rate,
-        confirm_after=confirm_after,
-    )
-    out.mkdir(parents=True, exist_ok=True)
-    columns = ["point", "repeat", "seed", *axes.names, *ROW_COLUMNS[3:]]
-    results = ResultsFile(out / "results.csv", columns, resume)
-    jobs = [
-        Job(scenario, index, values, repeat, job_seed(seed, index, repeat))
-        for index, values in enumerate(points)
-        for repeat in range(repeats)
-        if (index, repeat) not in results.done
-    ]
-    skipped = len(points) * repeats - len(jobs)
-    total = len(jobs)
-    count = [0]
-
-    def record(row: dict[str, Any]) -> None:
-        results.append(row)
-        count[0] += 1
-        if on_row is not None:
-            on_row(row, count[0], total)
-
-    def finish() -> tuple[list[dict[str, Any]], list[Path]]:
-        """Summary and plot of every row finished so far."""
-        results.close()
-        summary = summarize(read_rows(out / "results.csv"), axes.names, extra)
-        write_summary(out / "summary.csv", summary)
-        files = [out / "results.csv", out / "summary.csv"]
-        if summary:
-            files += plot_sweep(
-                summary, out / "execution_time", f"{plan.task.name}: {', '.join(segments)}"
-            )
-        return summary, files
-
-    try:
-        (executor or InProcess()).run(jobs, record)
-    except KeyboardInterrupt:
-        finish()
-        raise
-    summary, files = finish()
-    terms = {"s_p": sp.total, **asdict(sp)}
-    return SweepResult(summary, files, count[0], skipped, terms)
+    return run_study(plan_path, out, options, executor, on_row)
 
 
 def make_report(

@@ -62,6 +62,8 @@ CODES: dict[str, str] = {
     "run-option": "a run option that does not fit the plan (segment, behaviour, rate)",
     "edo": "the e.DO refused, failed or did not answer a command (the stream stopped)",
     "sweep-grid": "a sweep grid, segment choice or grid point that cannot be run (d = t - R <= 0)",
+    "sweep-resume": "`sweep --resume` on a folder made by another sweep (grid, seed, plan, ...)",
+    "sweep-results": "a sweep's results.csv that is damaged or holds rows of another sweep",
 }
 
 

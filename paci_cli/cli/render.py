@@ -196,34 +196,38 @@ class LiveRunView:
 
 
 def print_sweep_table(summary: list[dict[str, object]], console: Console | None = None) -> None:
-    """One row per grid point: parameters, executions, mean ± 95 % interval, the S_p flag."""
+    """One row per grid point: parameters, t - S_p, executions by status, mean ± interval."""
     console = _console(console)
     if not summary:
         console.print("no executions")
         return
-    fixed = {
-        "point",
-        "executions",
-        "completed",
-        "mean_time",
-        "std_time",
-        "ci95_low",
-        "ci95_high",
-        "t",
-        "s_p",
-        "below_sp",
-    }
-    params = [k for k in summary[0] if k not in fixed]
-    table = Table(title="execution time per grid point [s]", title_justify="left")
-    for column in (*params, "t", "done", "mean", "95 % interval", "t < S_p"):
+    from paci_cli.sweep.stats import MIN_COMPLETED
+
+    params = [k for k in summary[0] if k not in ("point", "t") and k != "executions"]
+    params = params[: params.index("completed")] if "completed" in params else []
+    table = Table(
+        title="execution time of completed executions per grid point [s]", title_justify="left"
+    )
+    headers = (*params, "t", "t − S_p", "ok/fail-safe/other", "mean", "95 % interval")
+    for column in (*headers, "stop sep.", "stopped", "detour"):
         table.add_column(column, justify="right")
+
+    def number(value: object, fmt: str) -> str:
+        x = float(str(value))
+        return "–" if x != x else format(x, fmt)
+
     for row in summary:
+        few = str(row["few"]) == "True"
+        interval = f"{number(row['ci95_low'], '.2f')}–{number(row['ci95_high'], '.2f')}"
         table.add_row(
-            *(f"{row[p]:g}" for p in params),
-            f"{row['t']:g}",
-            f"{row['completed']}/{row['executions']}",
-            f"{row['mean_time']:.2f}",
-            f"{row['ci95_low']:.2f}-{row['ci95_high']:.2f}",
-            "yes" if row["below_sp"] else "",
+            *(f"{float(str(row[p])):g}" for p in params),
+            f"{float(str(row['t'])):g}",
+            number(row["t_minus_s_p"], "+.3f"),
+            f"{row['completed']}/{row['failsafe']}/{row['other']}",
+            number(row["mean_time"], ".2f"),
+            f"few (<{MIN_COMPLETED})" if few else interval,
+            number(row["mean_first_stop_separation"], ".3f"),
+            number(row["mean_stopped_time"], ".2f"),
+            number(row["mean_detour_time"], ".2f"),
         )
     console.print(table)

@@ -3,38 +3,56 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from paci_cli.cli.boundary import boundary
 
+if TYPE_CHECKING:
+    from paci_cli.human.synth import Obstruction
 
-def _obstruction(text: str, segment: str) -> object:
+OBSTRUCT_KEYS = ("at", "start", "duration", "approach", "speed", "distance")
+
+
+def _obstruction(text: str, segment: str) -> Obstruction:
+    """``at=F,start=S,duration=S[,approach=S][,speed=M/S,distance=M]`` as an obstruction."""
     from paci_cli.errors import Diagnostic, UserError
     from paci_cli.human.synth import Obstruction
 
+    def refuse(message: str, col: int) -> UserError:
+        return UserError(
+            message,
+            [
+                Diagnostic(
+                    "--obstruct",
+                    1,
+                    col,
+                    "sweep-grid",
+                    f"--obstruct {text!r}: {message}",
+                    "expected at=F,start=S,duration=S[,approach=S][,speed=M/S,distance=M]",
+                )
+            ],
+        )
+
     values: dict[str, float] = {}
+    col = 1
     for item in text.split(","):
         key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or key not in OBSTRUCT_KEYS:
+            raise refuse(f"unknown setting {key!r}" if sep else f"{item!r} is not KEY=VALUE", col)
+        if key in values:
+            raise refuse(f"{key} is given twice", col)
         try:
-            if not sep or key.strip() not in ("at", "start", "duration", "approach"):
-                raise ValueError
-            values[key.strip()] = float(value)
+            values[key] = float(value)
         except ValueError:
-            raise UserError(
-                f"bad --obstruct {text!r}",
-                [
-                    Diagnostic(
-                        "--obstruct",
-                        0,
-                        0,
-                        "sweep-grid",
-                        f"--obstruct {text!r}: expected at=F,start=S,duration=S[,approach=S]",
-                    )
-                ],
-            ) from None
-    return Obstruction(segment, **values)
+            raise refuse(f"{key}={value!r} is not a number", col + len(item) - len(value)) from None
+        col += len(item) + 1
+    try:
+        return Obstruction(segment, **values)
+    except ValueError as exc:
+        raise refuse(str(exc), 1) from None
 
 
 @boundary
@@ -50,11 +68,17 @@ def sweep(
         Path | None, typer.Option(help="Human trace (times from the segment's start).")
     ] = None,
     obstruct: Annotated[
-        str | None, typer.Option(help="Forearm across the first segment: at=F,start=S,duration=S.")
+        str | None,
+        typer.Option(
+            help="Forearm across the first segment: at=F,start=S,duration=S[,approach=S]"
+            "[,speed=M/S,distance=M] (speed: a straight approach from that distance)."
+        ),
     ] = None,
     repeats: Annotated[int, typer.Option(help="Executions per grid point.", min=1)] = 20,
     seed: Annotated[int, typer.Option(help="Seed of the sweep.")] = 0,
-    resume: Annotated[bool, typer.Option(help="Skip executions already in results.csv.")] = False,
+    resume: Annotated[
+        bool, typer.Option(help="Keep the executions already in DIR (of this same sweep).")
+    ] = False,
     workers: Annotated[int, typer.Option(help="Local worker processes (0: all cores).", min=0)] = 0,
     scheduler: Annotated[
         str | None, typer.Option(help="Dask scheduler address tcp://HOST:PORT.")
@@ -62,8 +86,13 @@ def sweep(
     dask_local: Annotated[
         int | None, typer.Option(help="Start a Dask LocalCluster of N workers.", min=1)
     ] = None,
+    rate: Annotated[float, typer.Option(help="Control rate [Hz].", min=1, max=10000)] = 100.0,
     sensor_rate: Annotated[float, typer.Option(help="Sensor rate [Hz].", min=0.1)] = 5.0,
-    sensor_noise: Annotated[float, typer.Option(help="Sensor noise ± [m].", min=0)] = 0.01,
+    sensor_noise: Annotated[float, typer.Option(help="Uniform noise ± [m].", min=0)] = 0.01,
+    sensor_latency: Annotated[float, typer.Option(help="Sensor latency [s].", min=0)] = 0.0,
+    stale_after: Annotated[
+        float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
+    ] = None,
     confirm_after: Annotated[
         float, typer.Option(help="Emulated operator at waits [s].", min=0)
     ] = 2.0,
@@ -74,6 +103,7 @@ def sweep(
 ) -> None:
     """Run the chosen segments over a grid of parameters; write results, summary and plot."""
     import os
+    import time
 
     from rich.console import Console
     from rich.progress import (
@@ -85,19 +115,38 @@ def sweep(
     )
 
     from paci_cli.api import run_sweep
-    from paci_cli.sweep.executors import DaskCluster, InProcess, ProcessPool
+    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.sweep.executors import DaskCluster, Executor, InProcess, ProcessPool
     from paci_cli.sweep.separation import SeparationParameters
+    from paci_cli.sweep.study import SweepOptions
 
+    executor: Executor
+    if scheduler is not None and dask_local is not None:
+        raise typer.BadParameter("give --scheduler or --dask-local, not both")
     if scheduler is not None or dask_local is not None:
-        executor: object = (
-            DaskCluster(scheduler, dask_local) if scheduler is None or dask_local is None else None
-        )
-        if executor is None:
-            raise typer.BadParameter("give --scheduler or --dask-local, not both")
+        executor = DaskCluster(scheduler, dask_local)
     else:
         count = workers or (os.cpu_count() or 1)
         executor = ProcessPool(count) if count > 1 else InProcess()
-    obstruction = _obstruction(obstruct, segment[0]) if obstruct is not None else None
+    options = SweepOptions(
+        segments=tuple(segment),
+        grid=tuple(grid or ()),
+        repeats=repeats,
+        seed=seed,
+        human=human,
+        obstruction=_obstruction(obstruct, segment[0]) if obstruct is not None else None,
+        sensor=SensorOptions(
+            rate=sensor_rate,
+            noise=sensor_noise,
+            latency=sensor_latency,
+            stale_after=stale_after,
+            seed=seed,
+        ),
+        rate=rate,
+        confirm_after=confirm_after,
+        separation=SeparationParameters(human_speed=human_speed, intrusion=intrusion),
+        resume=resume,
+    )
     console = Console(stderr=True)
     with Progress(
         TextColumn("sweep"),
@@ -110,38 +159,25 @@ def sweep(
         disable=not console.is_terminal,
     ) as progress:
         bar = progress.add_task("sweep", total=None, rate=0.0)
-        import time
-
         began = time.perf_counter()
 
         def advance(row: dict[str, object], done: int, total: int) -> None:
-            elapsed = max(time.perf_counter() - began, 1e-9)
+            elapsed = max(time.perf_counter() - began, 1e-9)  # display only, never a result
             progress.update(bar, completed=done, total=total, rate=done / elapsed)
 
-        result = run_sweep(
-            plan,
-            segment,
-            grid or [],
-            out,
-            repeats=repeats,
-            seed=seed,
-            human=human,
-            obstruction=obstruction,
-            resume=resume,
-            executor=executor,
-            sensor_rate=sensor_rate,
-            sensor_noise=sensor_noise,
-            confirm_after=confirm_after,
-            separation=SeparationParameters(human_speed=human_speed, intrusion=intrusion),
-            on_row=advance,
-        )
+        result = run_sweep(plan, out, options, executor, on_row=advance)
     from paci_cli.cli.render import print_sweep_table
 
     print_sweep_table(result.summary)
     sp = result.separation
+    counts = {k: sum(int(r[k]) for r in result.summary) for k in ("completed", "failsafe", "other")}
     print(
         f"{out}: {result.executed} executions run, {result.skipped} resumed; "
-        f"S_p = {sp['s_p']:.3f} m (human {sp['human']:.3f}, "
-        f"robot {sp['robot_reaction'] + sp['robot_stopping']:.3f}, "
-        f"uncertainty {sp['sensor'] + sp['robot_position']:.3f})"
+        f"{counts['completed']} completed, {counts['failsafe']} fail-safe, "
+        f"{counts['other']} other (statistics over completed executions only)\n"
+        f"S_p = {sp.total:.3f} m = human {sp.human:.3f} (v_h {sp.human_speed:g} m/s × "
+        f"(T_r {sp.reaction_time:.3f} + T_s {sp.stopping_time:.3f} s)) + robot "
+        f"{sp.robot_reaction + sp.robot_stopping:.3f} (v_r {sp.robot_speed:.3f} m/s) + "
+        f"intrusion {sp.intrusion:.3f} + uncertainty {sp.sensor + sp.robot_position:.3f}; "
+        "summary.csv gives t - S_p per point"
     )

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -60,10 +60,32 @@ class SensorOptions:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if not (self.rate > 0 and self.noise >= 0 and self.latency >= 0):
-            raise ValueError("sensor rate must be > 0, noise and latency >= 0")
-        if self.stale_after is not None and self.stale_after <= 0:
-            raise ValueError("stale_after must be > 0")
+        problems = []
+        if not (math.isfinite(self.rate) and self.rate > 0):
+            problems.append(f"rate {self.rate!r} Hz must be > 0")
+        if not (math.isfinite(self.noise) and self.noise >= 0):
+            problems.append(f"noise {self.noise!r} m must be >= 0")
+        if not (math.isfinite(self.latency) and self.latency >= 0):
+            problems.append(f"latency {self.latency!r} s must be >= 0")
+        if self.stale_after is not None and not (
+            math.isfinite(self.stale_after) and self.stale_after > 0
+        ):
+            problems.append(f"stale_after {self.stale_after!r} s must be > 0")
+        if problems:
+            raise ValueError("sensor options: " + "; ".join(problems))
+
+    def with_seed(self, seed: int) -> SensorOptions:
+        """The same settings with another noise seed (one per sweep execution)."""
+        return replace(self, seed=seed)
+
+    def settings(self) -> dict[str, float | None]:
+        """Rate [Hz], noise [m], latency [s] and stale_after [s], without the seed."""
+        return {
+            "rate": self.rate,
+            "noise": self.noise,
+            "latency": self.latency,
+            "stale_after": self.stale_after,
+        }
 
 
 class EmulatedSensor:

@@ -1,38 +1,51 @@
 """One execution of a sweep: the chosen segments of a plan, at one grid point, with one seed.
 
-An execution is a pure function of its :class:`Job` (plan file, segments, human, grid point,
-seed): the same job gives the same row on any executor, process or machine. Plans and traces
-are loaded once per worker process.
+An execution is a pure function of its :class:`Job` (plan file, segments, human, sensor, grid
+point, seed): the same job gives the same row on any executor, process or machine. Plans and
+traces are loaded once per worker process. Every execution gives a row, whatever its end:
+``completed``, ``failsafe``, ``timeout``, ``stalled`` (a wait without a confirmation) or
+``failed`` (the run broke: an internal error), with the reason.
 """
 
 from __future__ import annotations
 
 import functools
 import hashlib
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from paci_cli.errors import Diagnostic, UserError
+from paci_cli.human.sensor import SensorOptions
 from paci_cli.human.synth import Obstruction
 from paci_cli.plan.model import CostRef, Plan
-from paci_cli.sweep.grid import cost_overrides, distances_of
+from paci_cli.sweep.grid import behavior_distances, cost_overrides, distances_of
 
-ROW_COLUMNS = (
-    "point",
-    "repeat",
-    "seed",
+if TYPE_CHECKING:
+    from paci_cli.human.trace import HumanTrace
+    from paci_cli.kin.robot import RobotModel
+
+STATUSES = ("completed", "failsafe", "timeout", "stalled", "failed")
+"""Every status a row can have."""
+
+OUTCOME_COLUMNS = (
     "status",
+    "reason",
     "execution_time",
     "min_separation",
     "stops",
+    "first_stop_time",
+    "first_stop_separation",
+    "stopped_time",
     "switches",
+    "attempts",
     "replans",
     "reconnects",
     "failed_plans",
+    "detour_time",
 )
+"""What a row reports of its execution, after point, repeat, seed and the parameters."""
 
 
 @dataclass(frozen=True)
@@ -44,16 +57,16 @@ class Scenario:
         segments: ids of the segments to execute, in plan order.
         trace: a trace file (times relative to the first executed segment's start), or
         obstruction: a forearm across one of them (see ``paci trace``); neither: nobody.
-        sensor_rate [Hz], sensor_noise [m], sensor_latency [s], rate [Hz], confirm_after [s].
+        sensor: the emulated sensor (its seed is replaced by each execution's).
+        rate: control rate [Hz].
+        confirm_after: the emulated operator confirms a wait this long after it starts [s].
     """
 
     plan: str
     segments: tuple[str, ...]
     trace: str | None = None
     obstruction: Obstruction | None = None
-    sensor_rate: float = 5.0
-    sensor_noise: float = 0.01
-    sensor_latency: float = 0.0
+    sensor: SensorOptions = field(default_factory=SensorOptions)
     rate: float = 100.0
     confirm_after: float = 2.0
 
@@ -79,13 +92,14 @@ def subplan(plan: Plan, segments: tuple[str, ...]) -> Plan:
     """The plan restricted to ``segments`` (in plan order), starting where the first starts."""
     ids = [s.id for s in plan.segments]
     missing = [s for s in segments if s not in ids]
-    if missing:
+    if missing or not segments:
         raise UserError(
-            f"no segment {missing[0]!r}",
+            f"no segment {missing[0]!r}" if missing else "no segment",
             [
                 Diagnostic("--segment", 0, 0, "sweep-grid", f"the plan has no segment {m!r}")
                 for m in missing
-            ],
+            ]
+            or [Diagnostic("--segment", 0, 0, "sweep-grid", "give at least one --segment")],
         )
     chosen = [s for s in plan.segments if s.id in segments]
     indices = [ids.index(s.id) for s in chosen]
@@ -108,19 +122,17 @@ def subplan(plan: Plan, segments: tuple[str, ...]) -> Plan:
     return plan.model_copy(update={"segments": segs, "robot": robot})
 
 
-def at_point(plan: Plan, values: dict[str, float]) -> Plan:
-    """The plan with the grid point's distances and costs in every segment's behaviour."""
+def at_point(plan: Plan, values: dict[str, float], grid: Any = None) -> Plan:
+    """The plan with the grid point's distances and costs in every segment's behaviour.
+
+    Raises:
+        UserError: the point gives a segment distances a task file would refuse.
+    """
     costs = cost_overrides(values)
     out = []
     for segment in plan.segments:
         b = segment.behavior
-        base = {
-            "reaction": b.reaction_distance,
-            "inflation": b.inflation_radius,
-            "emergency": b.emergency_distance,
-            "alert": b.alert_distance,
-        }
-        d = distances_of(values, base)
+        d = distances_of(values, behavior_distances(b), grid)
         table = dict(b.costs)
         for controller, terms in costs.items():
             if controller not in table:
@@ -133,10 +145,10 @@ def at_point(plan: Plan, values: dict[str, float]) -> Plan:
             )
         behavior = b.model_copy(
             update={
-                "reaction_distance": d["reaction"],
-                "inflation_radius": d["inflation"],
-                "emergency_distance": d["emergency"],
-                "alert_distance": d["alert"],
+                "reaction_distance": d.reaction,
+                "inflation_radius": d.inflation,
+                "emergency_distance": d.emergency,
+                "alert_distance": d.alert,
                 "costs": table,
             }
         )
@@ -145,11 +157,12 @@ def at_point(plan: Plan, values: dict[str, float]) -> Plan:
 
 
 @functools.lru_cache(maxsize=8)
-def prepare(scenario: Scenario) -> tuple[Plan, Any, Any]:
+def prepare(scenario: Scenario) -> tuple[Plan, RobotModel, HumanTrace]:
     """The scenario's plan (restricted to its segments), robot and trace, once per process."""
-    from paci_cli.api import read_plan, robot_for_plan
     from paci_cli.human.synth import synthesize
     from paci_cli.human.trace import load_trace, trace_from_rows
+    from paci_cli.plan.io import read_plan
+    from paci_cli.plan.robot import robot_for_plan
 
     plan = read_plan(Path(scenario.plan))
     robot = robot_for_plan(plan, scenario.plan)
@@ -163,53 +176,73 @@ def prepare(scenario: Scenario) -> tuple[Plan, Any, Any]:
 
 
 def execute(job: Job) -> dict[str, Any]:
-    """Run one execution and return its results row."""
-    from paci_cli.human.sensor import SensorOptions
+    """Run one execution and return its results row (every ending gives one)."""
     from paci_cli.run.loop import RunOptions, simulate
 
     scenario = job.scenario
     base, robot, trace = prepare(scenario)
-    sensing = SensorOptions(
-        rate=scenario.sensor_rate,
-        noise=scenario.sensor_noise,
-        latency=scenario.sensor_latency,
-        seed=job.seed,
-    )
     options = RunOptions(rate=scenario.rate, seed=job.seed, confirm_after=scenario.confirm_after)
-    result = simulate(at_point(base, job.values), robot, trace, sensing, options)
-    if result.status == "interrupted":  # Ctrl-C inside the run: not a finished execution
-        raise KeyboardInterrupt
-    segments = result.summary["segments"]
-    separations = [s["min_separation"] for s in segments if s["min_separation"] is not None]
-    row: dict[str, Any] = {
+    head: dict[str, Any] = {
         "point": job.point,
         "repeat": job.repeat,
         "seed": job.seed,
         **{k: round(v, 6) for k, v in job.values.items()},
-        "status": result.status,
+    }
+    try:
+        result = simulate(
+            at_point(base, job.values), robot, trace, scenario.sensor.with_seed(job.seed), options
+        )
+    except (KeyboardInterrupt, UserError):
+        raise
+    except Exception as exc:  # the execution broke: a row that says so, not a lost row
+        return {**head, **failed_outcome(f"{type(exc).__name__}: {exc}")}
+    if result.status == "interrupted":  # Ctrl-C inside the run: not a finished execution
+        raise KeyboardInterrupt
+    return {**head, **outcome(result.status, result.summary, result.events)}
+
+
+def failed_outcome(reason: str) -> dict[str, Any]:
+    """The outcome columns of an execution that broke before it could report."""
+    return {
+        "status": "failed",
+        "reason": reason,
+        **{k: math.nan for k in OUTCOME_COLUMNS[2:]},
+    }
+
+
+def outcome(status: str, summary: dict[str, Any], events: list[dict[str, Any]]) -> dict[str, Any]:
+    """The outcome columns of a run, from its summary and events.
+
+    Args:
+        status: the run's status.
+        summary: the run summary (as in summary.json).
+        events: the run's events (as in events.jsonl).
+    """
+    reason = str(summary.get("reason", "") or "")
+    if status == "failsafe" and reason.startswith("internal error"):
+        status = "failed"
+    segments = summary["segments"]
+    separations = [s["min_separation"] for s in segments if s["min_separation"] is not None]
+    stops = [e for e in events if e.get("type") == "stop"]
+    first = stops[0] if stops else None
+    attempts = [e for e in events if e.get("type") in ("replan", "reconnect")]
+    detour = sum(float(e.get("duration", 0.0)) for e in attempts if e.get("ok"))
+    first_distance = first.get("distance") if first is not None else None
+    return {
+        "status": status,
+        "reason": reason,
         "execution_time": round(sum(s["duration"] for s in segments), 4),
-        "min_separation": round(min(separations), 5) if separations else float("nan"),
+        "min_separation": round(min(separations), 5) if separations else math.nan,
         "stops": sum(s["stops"] for s in segments),
+        "first_stop_time": round(float(first["time"]), 4) if first is not None else math.nan,
+        "first_stop_separation": round(float(first_distance), 5)
+        if first_distance is not None
+        else math.nan,
+        "stopped_time": round(sum(s["stopped_time"] for s in segments), 4),
         "switches": sum(len(s["switches"]) for s in segments),
+        "attempts": len(attempts),
         "replans": sum(s["replans"] for s in segments),
         "reconnects": sum(s["reconnects"] for s in segments),
         "failed_plans": sum(s["failed_plans"] for s in segments),
+        "detour_time": round(detour, 4),
     }
-    return row
-
-
-def tcp_speed_profile(plan: Plan, robot: Any) -> tuple[float, float]:
-    """Largest tool speed [m/s] over the plan and the longest joint stopping time there [s]."""
-    best_speed, stop_time = 0.0, 0.0
-    accel = np.array(plan.robot.limits.acceleration)
-    for segment in plan.segments:
-        q = np.array(segment.trajectory.q)
-        qd = np.array(segment.trajectory.qd)
-        if len(q) < 2:
-            continue
-        positions = np.array([robot.tool_pose(x).translation for x in q[:: max(1, len(q) // 100)]])
-        dt = segment.trajectory.step * max(1, len(q) // 100)
-        speed = float(np.max(np.linalg.norm(np.diff(positions, axis=0), axis=1) / dt))
-        best_speed = max(best_speed, speed)
-        stop_time = max(stop_time, float(np.max(np.abs(qd) / accel)))
-    return best_speed, stop_time

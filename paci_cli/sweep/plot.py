@@ -1,4 +1,10 @@
-"""The paper's Fig. 11: mean execution time against R, one curve per d."""
+"""The paper's Fig. 11: mean execution time against R, one curve per d, every execution counted.
+
+Each marker is the mean over the point's completed executions with its 95 % interval (see
+:mod:`paci_cli.sweep.stats`); beside it, ``completed/fail-safe/other``. Points with fewer than
+:data:`~paci_cli.sweep.stats.MIN_COMPLETED` completed executions are hollow and have no
+interval; points with none are crosses at the bottom of the axes.
+"""
 
 from __future__ import annotations
 
@@ -6,50 +12,72 @@ import math
 from pathlib import Path
 from typing import Any
 
+from paci_cli.sweep.stats import MIN_COMPLETED
+
+
+def _value(row: dict[str, Any], key: str) -> float:
+    try:
+        return float(row.get(key, math.nan))
+    except (TypeError, ValueError):
+        return math.nan
+
 
 def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Path]:
-    """Write ``out.png`` and ``out.svg``; points whose t is below S_p are drawn hollow."""
-    import matplotlib
+    """Write ``out.png`` and ``out.svg`` (atomically) and return their paths."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7.0, 4.5), dpi=120)
+    fig = Figure(figsize=(7.5, 4.8), dpi=120)
+    ax = fig.add_subplot()
     by_d: dict[float, list[dict[str, Any]]] = {}
     for row in summary:
-        by_d.setdefault(round(float(row.get("d", math.nan)), 6), []).append(row)
+        by_d.setdefault(round(_value(row, "d"), 6), []).append(row)
+    empty: list[float] = []
     for d, rows in sorted(by_d.items()):
-        rows = sorted(rows, key=lambda r: float(r.get("R", 0.0)))
-        xs = [float(r.get("R", 0.0)) for r in rows]
-        ys = [float(r["mean_time"]) for r in rows]
-        err = [
-            (float(r["mean_time"]) - float(r["ci95_low"]))
-            if not math.isnan(float(r["ci95_low"]))
-            else 0.0
-            for r in rows
-        ]
-        (line,) = ax.plot(xs, ys, "-", label=f"d = {d:g} m")
-        ax.errorbar(xs, ys, yerr=err, fmt="none", ecolor=line.get_color(), capsize=2, alpha=0.6)
+        rows = sorted(rows, key=lambda r: _value(r, "R"))
+        xs = [_value(r, "R") if "R" in r else float(r["point"]) for r in rows]
+        ys = [_value(r, "mean_time") for r in rows]
+        label = f"d = {d:g} m" if not math.isnan(d) else "mean time"
+        (line,) = ax.plot(xs, ys, "-", label=label)
+        colour = line.get_color()
         for x, y, r in zip(xs, ys, rows, strict=True):
-            below = str(r.get("below_sp", "False")) == "True"
-            ax.plot(
-                [x],
-                [y],
-                "o",
-                color=line.get_color(),
-                markerfacecolor="none" if below else line.get_color(),
+            counts = f"{r['completed']}/{r['failsafe']}/{r['other']}"
+            if math.isnan(y):
+                empty.append(x)
+                continue
+            few = str(r.get("few", "False")) == "True"
+            low, high = _value(r, "ci95_low"), _value(r, "ci95_high")
+            if not few and not (math.isnan(low) or math.isnan(high)):
+                ax.errorbar(
+                    [x], [y], yerr=[[y - low], [high - y]], fmt="none", ecolor=colour, capsize=2
+                )
+            ax.plot([x], [y], "o", color=colour, markerfacecolor="none" if few else colour)
+            ax.annotate(
+                counts, (x, y), textcoords="offset points", xytext=(3, 3), fontsize=5, alpha=0.7
             )
+    if empty:
+        bottom = ax.get_ylim()[0]
+        ax.plot(empty, [bottom] * len(empty), "x", color="black", label="no completed execution")
     ax.set_xlabel("inflation radius R [m]")
-    ax.set_ylabel("mean execution time [s]")
-    ax.set_title(title + "\n(hollow: reaction distance t below the ISO/TS 15066 S_p)", fontsize=9)
+    ax.set_ylabel("mean execution time of completed executions [s]")
+    ax.set_title(
+        title + "\n(95 % BCa bootstrap intervals; labels: completed/fail-safe/other; hollow: "
+        f"fewer than {MIN_COMPLETED} completed, no interval)",
+        fontsize=8,
+    )
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     paths = [out.with_suffix(".png"), out.with_suffix(".svg")]
     for path in paths:
         tmp = path.with_name(f".{path.name}.tmp")
-        fig.savefig(tmp, format=path.suffix[1:])
+        fig.savefig(tmp, format=path.suffix[1:], metadata=_metadata(path.suffix))
         tmp.replace(path)
-    plt.close(fig)
     return paths
+
+
+def _metadata(suffix: str) -> dict[str, Any]:
+    """No creation date or software version in the files: the same summary, the same bytes."""
+    if suffix == ".svg":
+        return {"Date": None, "Creator": None}
+    return {"Software": None}

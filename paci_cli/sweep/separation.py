@@ -9,6 +9,8 @@ C: intrusion distance (body parts reaching past the sensed shape);
 Z_d: sensor position uncertainty; Z_r: robot position uncertainty.
 T_r = sensor period + sensor latency + one control cycle; v_r is the largest tool speed of the
 executed segments and T_s the longest joint stopping time at the joint acceleration limits.
+A sweep reports, per grid point, the margin t - S_p with S_p's terms and inputs, so that a
+reader sees how far each reaction distance is from the protective distance, and why.
 See docs/separation.md.
 """
 
@@ -16,6 +18,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from paci_cli.human.sensor import SensorOptions
+
+if TYPE_CHECKING:
+    from paci_cli.kin.robot import RobotModel
+    from paci_cli.plan.model import Plan
 
 
 @dataclass(frozen=True, slots=True)
@@ -31,7 +42,7 @@ class SeparationParameters:
 
 @dataclass(frozen=True, slots=True)
 class SeparationDistance:
-    """S_p and its terms [m]."""
+    """S_p, its terms [m] and their inputs: T_r, T_s [s], v_r, v_h [m/s]."""
 
     human: float
     robot_reaction: float
@@ -42,6 +53,7 @@ class SeparationDistance:
     reaction_time: float
     stopping_time: float
     robot_speed: float
+    human_speed: float
 
     @property
     def total(self) -> float:
@@ -60,26 +72,61 @@ def protective_distance(
     params: SeparationParameters,
     robot_speed: float,
     stopping_time: float,
-    sensor_rate: float,
-    sensor_latency: float,
-    sensor_noise: float,
+    sensor: SensorOptions,
     control_rate: float,
 ) -> SeparationDistance:
-    """S_p for the given robot motion and sensing (see the module doc)."""
-    reaction = 1.0 / sensor_rate + sensor_latency + 1.0 / control_rate
-    sensor = (
+    """S_p for the given robot motion [m/s, s], sensing and control rate [Hz] (module doc)."""
+    reaction = 1.0 / sensor.rate + sensor.latency + 1.0 / control_rate
+    uncertainty = (
         params.sensor_uncertainty
         if params.sensor_uncertainty is not None
-        else math.sqrt(3.0) * sensor_noise
+        else math.sqrt(3.0) * sensor.noise
     )
     return SeparationDistance(
         human=params.human_speed * (reaction + stopping_time),
         robot_reaction=robot_speed * reaction,
         robot_stopping=0.5 * robot_speed * stopping_time,
         intrusion=params.intrusion,
-        sensor=sensor,
+        sensor=uncertainty,
         robot_position=params.robot_uncertainty,
         reaction_time=reaction,
         stopping_time=stopping_time,
         robot_speed=robot_speed,
+        human_speed=params.human_speed,
     )
+
+
+def robot_motion(plan: Plan, robot: RobotModel) -> tuple[float, float]:
+    """Largest tool speed [m/s] over the plan and the longest joint stopping time there [s]."""
+    best_speed, stop_time = 0.0, 0.0
+    accel = np.array(plan.robot.limits.acceleration)
+    for segment in plan.segments:
+        q = np.array(segment.trajectory.q)
+        qd = np.array(segment.trajectory.qd)
+        if len(q) < 2:
+            continue
+        stride = max(1, len(q) // 100)
+        positions = np.array([robot.tool_pose(x).translation for x in q[::stride]])
+        dt = segment.trajectory.step * stride
+        speed = float(np.max(np.linalg.norm(np.diff(positions, axis=0), axis=1) / dt))
+        best_speed = max(best_speed, speed)
+        stop_time = max(stop_time, float(np.max(np.abs(qd) / accel)))
+    return best_speed, stop_time
+
+
+def margin_columns(t: float, sp: SeparationDistance) -> dict[str, float]:
+    """A summary row's S_p columns: t - S_p, S_p, its terms and inputs [m, m/s, s]."""
+    return {
+        "t_minus_s_p": round(t - sp.total, 4),
+        "s_p": round(sp.total, 4),
+        "sp_human": round(sp.human, 4),
+        "sp_robot_reaction": round(sp.robot_reaction, 4),
+        "sp_robot_stopping": round(sp.robot_stopping, 4),
+        "sp_intrusion": round(sp.intrusion, 4),
+        "sp_sensor": round(sp.sensor, 4),
+        "sp_robot_position": round(sp.robot_position, 4),
+        "sp_human_speed": round(sp.human_speed, 4),
+        "sp_robot_speed": round(sp.robot_speed, 4),
+        "sp_reaction_time": round(sp.reaction_time, 4),
+        "sp_stopping_time": round(sp.stopping_time, 4),
+    }

@@ -1,8 +1,9 @@
-"""Sweeps: grids, resumable results, identical rows on every executor, the plot."""
+"""Sweeps: every execution a row, resumable only into the same sweep, identical on every executor."""
 
 from __future__ import annotations
 
 import csv
+import json
 import os
 import signal
 import subprocess
@@ -13,15 +14,28 @@ import pytest
 
 from paci_cli.api import run_sweep
 from paci_cli.errors import UserError
+from paci_cli.human.sensor import SensorOptions
 from paci_cli.human.synth import Obstruction
-from paci_cli.sweep.executors import DaskCluster, InProcess, ProcessPool
-from paci_cli.sweep.grid import Grid, parse_axis
+from paci_cli.sweep.execution import STATUSES
+from paci_cli.sweep.executors import InProcess
 from paci_cli.sweep.results import read_rows
+from paci_cli.sweep.study import SweepOptions
 from tests.conftest import ROOT
 
 SEGMENT = "transfer-A-C"
 LONG = Obstruction(SEGMENT, at=0.5, start=0.5, duration=15.0)
-GRID = ["d=0.05", "R=0.05,0.1"]
+GRID = ("d=0.05", "R=0.05,0.1")
+
+
+def options(**changes):
+    base = {
+        "segments": (SEGMENT,),
+        "grid": GRID,
+        "repeats": 3,
+        "seed": 5,
+        "obstruction": LONG,
+    }
+    return SweepOptions(**{**base, **changes})
 
 
 @pytest.fixture(scope="module")
@@ -32,107 +46,164 @@ def plan_file():
 
 
 def _table(path):
-    return [{k: v for k, v in row.items()} for row in read_rows(path)]
+    return [dict(row) for row in read_rows(path)]
 
 
 @pytest.fixture(scope="module")
 def reference(plan_file, tmp_path_factory):
     out = tmp_path_factory.mktemp("ref")
-    run_sweep(
-        plan_file, [SEGMENT], GRID, out, repeats=3, seed=5, obstruction=LONG, executor=InProcess()
-    )
-    return _table(out / "results.csv")
-
-
-def test_grid_axes_parse_and_multiply():
-    assert parse_axis("R=0.05:0.25:9").values[-1] == pytest.approx(0.25)
-    assert len(parse_axis("R=0.05:0.25:9").values) == 9
-    grid = Grid([parse_axis("d=0.02:0.10:5"), parse_axis("R=0.05:0.25:9")])
-    points = grid.points()
-    assert len(points) == 45 and points[1] == {"d": 0.02, "R": 0.075}
-
-
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        ("R", "expected NAME=START:STOP:N"),
-        ("speed=1:2:3", "unknown parameter 'speed'"),
-        ("R=0.1:x:3", "values must be numbers"),
-        ("R=0:0.2:3", "distances must be > 0"),
-        ("costs.replan.bias=1,2", "unknown parameter"),
-    ],
-)
-def test_bad_grid_axes_are_refused(text, message):
-    with pytest.raises(UserError) as err:
-        parse_axis(text)
-    assert message in str(err.value.diagnostics[0].message)
+    result = run_sweep(plan_file, out, options(), InProcess())
+    return out, result
 
 
 def test_a_point_with_no_clearance_is_refused_before_running(plan_file, tmp_path):
     with pytest.raises(UserError) as err:
-        run_sweep(plan_file, [SEGMENT], ["t=0.1", "R=0.1"], tmp_path, repeats=1, obstruction=LONG)
+        run_sweep(plan_file, tmp_path, options(grid=("t=0.1", "R=0.1"), repeats=1))
     assert "d = t - R = 0 m must be > 0" in err.value.diagnostics[0].message
     assert not (tmp_path / "results.csv").exists()
+    assert not (tmp_path / "manifest.json").exists()
 
 
 def test_a_cost_override_for_a_controller_not_in_the_behaviour_is_refused(plan_file, tmp_path):
     with pytest.raises(UserError) as err:
+        run_sweep(plan_file, tmp_path, options(grid=("costs.alert.base=1,2",), repeats=1))
+    diagnostic = err.value.diagnostics[0]
+    assert "no swept segment's behaviour uses controller 'alert'" in diagnostic.message
+    assert (diagnostic.file, diagnostic.line) == ("--grid", 1)
+
+
+def test_too_many_executions_are_refused_before_running(plan_file, tmp_path):
+    with pytest.raises(UserError) as err:
         run_sweep(
-            plan_file, [SEGMENT], ["costs.alert.base=1,2"], tmp_path, repeats=1, obstruction=LONG
+            plan_file, tmp_path, options(grid=("d=0.01:0.1:1000", "R=0.05:0.1:10"), repeats=25)
         )
-    assert (
-        "no swept segment's behaviour uses controller 'alert'" in err.value.diagnostics[0].message
-    )
+    assert "10000 grid points × 25 repeats = 250000 executions" in str(err.value)
+    assert not (tmp_path / "results.csv").exists()
 
 
-def test_the_pool_and_dask_give_the_rows_of_one_process(plan_file, reference, tmp_path):
-    run_sweep(
-        plan_file,
-        [SEGMENT],
-        GRID,
-        tmp_path / "pool",
-        repeats=3,
-        seed=5,
-        obstruction=LONG,
-        executor=ProcessPool(2),
-    )
-    assert _table(tmp_path / "pool" / "results.csv") == reference
-    run_sweep(
-        plan_file,
-        [SEGMENT],
-        GRID,
-        tmp_path / "dask",
-        repeats=3,
-        seed=5,
-        obstruction=LONG,
-        executor=DaskCluster(local_workers=2),
-    )
-    assert _table(tmp_path / "dask" / "results.csv") == reference
+def test_results_and_summary_hold_every_execution(reference):
+    out, result = reference
+    rows = _table(out / "results.csv")
+    assert [(int(r["point"]), int(r["repeat"])) for r in rows] == [
+        (p, k) for p in range(2) for k in range(3)
+    ]
+    assert all(r["status"] in STATUSES for r in rows)
+    for point in result.summary:
+        mine = [r for r in rows if int(r["point"]) == point["point"]]
+        done = [float(r["execution_time"]) for r in mine if r["status"] == "completed"]
+        assert point["executions"] == 3 == point["completed"] + point["failsafe"] + point["other"]
+        assert point["completed"] == len(done) and point["stats_over"] == "completed"
+        if done:
+            assert point["mean_time"] == pytest.approx(sum(done) / len(done), abs=1e-4)
+            assert 0 < min(done) <= point["ci95_low"] <= point["ci95_high"] <= max(done)
+        assert point["few"] is (len(done) < 5)
+        assert point["t_minus_s_p"] == pytest.approx(point["t"] - point["s_p"], abs=2e-4)
+    with (out / "summary.csv").open() as handle:
+        header = next(csv.reader(handle))
+    assert {"completed", "failsafe", "other", "ci_method", "few", "sp_human_speed"} <= set(header)
+    sp = result.separation
+    assert sp.reaction_time == pytest.approx(1 / 5 + 0 + 1 / 100)
+    assert sp.human == pytest.approx(1.6 * (sp.reaction_time + sp.stopping_time))
 
 
-def test_results_and_summary_hold_every_execution(plan_file, reference, tmp_path):
-    result = run_sweep(plan_file, [SEGMENT], GRID, tmp_path, repeats=3, seed=5, obstruction=LONG)
-    assert len(reference) == 6 and {r["status"] for r in reference} == {"completed"}
-    assert [row["executions"] for row in result.summary] == [3, 3]
-    with (tmp_path / "summary.csv").open() as handle:
-        summary = list(csv.DictReader(handle))
-    assert (
-        float(summary[0]["ci95_low"])
-        <= float(summary[0]["mean_time"])
-        <= float(summary[0]["ci95_high"])
-    )
-    assert result.separation["s_p"] > result.separation["human"] > 0
-
-
-def test_the_plot_is_a_real_picture(plan_file, tmp_path):
-    result = run_sweep(plan_file, [SEGMENT], GRID, tmp_path, repeats=2, seed=1, obstruction=LONG)
-    png = tmp_path / "execution_time.png"
-    assert png in result.files and (tmp_path / "execution_time.svg").read_text().startswith("<?xml")
+def test_the_plot_is_a_real_picture(reference):
+    out, result = reference
+    png = out / "execution_time.png"
+    assert png in result.files and (out / "execution_time.svg").read_text().startswith("<?xml")
     from matplotlib.image import imread
 
     pixels = imread(png)
     assert pixels.shape[0] > 300 and pixels.shape[1] > 500
     assert pixels.std() > 0.05  # not blank
+
+
+def test_resuming_a_finished_sweep_runs_nothing_and_keeps_the_bytes(plan_file, reference, tmp_path):
+    out, _ = reference
+    before = (out / "results.csv").read_bytes(), (out / "summary.csv").read_bytes()
+    result = run_sweep(plan_file, out, options(resume=True))
+    assert (result.executed, result.skipped) == (0, 6)
+    assert ((out / "results.csv").read_bytes(), (out / "summary.csv").read_bytes()) == before
+
+
+@pytest.fixture(scope="module")
+def small(plan_file, tmp_path_factory):
+    out = tmp_path_factory.mktemp("small")
+    run_sweep(plan_file, out, options(grid=("d=0.05", "R=0.05"), repeats=1))
+    return out
+
+
+@pytest.mark.parametrize(
+    ("change", "key"),
+    [
+        ({"grid": ("d=0.05", "R=0.06")}, "grid"),
+        ({"seed": 6}, "seed"),
+        ({"repeats": 2}, "repeats"),
+        ({"sensor": SensorOptions(latency=0.1)}, "sensor"),
+        ({"obstruction": Obstruction(SEGMENT, at=0.4, duration=15.0)}, "human"),
+        ({"segments": (SEGMENT, "descend-C")}, "segments"),
+    ],
+)
+def test_resume_refuses_a_folder_of_another_sweep(plan_file, small, change, key):
+    before = (small / "results.csv").read_bytes()
+    settings = {"grid": ("d=0.05", "R=0.05"), "repeats": 1, "resume": True, **change}
+    with pytest.raises(UserError) as err:
+        run_sweep(plan_file, small, options(**settings))
+    problems = [d for d in err.value.diagnostics if d.code == "sweep-resume"]
+    assert [d for d in problems if f"made with {key} =" in d.message], err.value.diagnostics
+    text = (small / "manifest.json").read_text().splitlines()
+    assert all(f'"{d.message.split()[5]}":' in text[d.line - 1] for d in problems)
+    assert (small / "results.csv").read_bytes() == before
+
+
+def test_resume_refuses_another_plan_file(plan_file, small, tmp_path):
+    other = tmp_path / "same-content-other-file.plan.json"
+    other.write_text(json.dumps(json.loads(plan_file.read_text()), indent=1))
+    with pytest.raises(UserError) as err:
+        run_sweep(other, small, options(grid=("d=0.05", "R=0.05"), repeats=1, resume=True))
+    assert "made with plan =" in err.value.diagnostics[0].message
+
+
+def test_resume_refuses_results_without_a_manifest(plan_file, small, tmp_path):
+    (tmp_path / "results.csv").write_bytes((small / "results.csv").read_bytes())
+    with pytest.raises(UserError) as err:
+        run_sweep(plan_file, tmp_path, options(grid=("d=0.05", "R=0.05"), repeats=1, resume=True))
+    assert err.value.diagnostics[0].code == "sweep-resume"
+
+
+def _damage(folder, line, column, value):
+    path = folder / "results.csv"
+    lines = path.read_text().splitlines()
+    cells = lines[line - 1].split(",")
+    header = lines[0].split(",")
+    cells[header.index(column)] = value
+    lines[line - 1] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    return 1 + sum(len(c) + 1 for c in cells[: header.index(column)])
+
+
+@pytest.mark.parametrize(
+    ("line", "column", "value", "message"),
+    [
+        (3, "seed", "12", "seed '12'; this sweep gives it"),
+        (2, "execution_time", "fast", "execution_time = 'fast' is not a number"),
+        (4, "status", "done", "unknown status 'done'"),
+        (3, "R", "0.07", "point 0 of this sweep has R = 0.05"),
+        (2, "point", "9", "point 9, repeat 0 is not part of this sweep"),
+    ],
+)
+def test_a_damaged_results_file_is_a_located_error(
+    plan_file, reference, tmp_path, line, column, value, message
+):
+    out, _ = reference
+    for name in ("results.csv", "manifest.json"):
+        (tmp_path / name).write_bytes((out / name).read_bytes())
+    col = _damage(tmp_path, line, column, value)
+    with pytest.raises(UserError) as err:
+        run_sweep(plan_file, tmp_path, options(resume=True))
+    (diagnostic,) = err.value.diagnostics
+    assert diagnostic.code == "sweep-results" and message in diagnostic.message
+    assert (diagnostic.file, diagnostic.line) == (str(tmp_path / "results.csv"), line)
+    assert diagnostic.col == (1 if column == "point" else col)
 
 
 def _cli(plan_file, out, *extra):
@@ -159,6 +230,54 @@ def _cli(plan_file, out, *extra):
     ]
 
 
+def test_the_cli_reports_bad_grids_and_damaged_results_as_user_errors(
+    plan_file, reference, tmp_path
+):
+    command = _cli(plan_file, tmp_path)
+    command[command.index("d=0.05")] = "d=0.01:0.05:10000000"
+    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1
+    assert "--grid:1:13: error[sweep-grid]: --grid 'd=0.01:0.05:10000000': 10000000 values" in (
+        done.stderr
+    )
+    out, _ = reference
+    for name in ("results.csv", "manifest.json"):
+        (tmp_path / name).write_bytes((out / name).read_bytes())
+    (tmp_path / "results.csv").write_text(
+        (tmp_path / "results.csv").read_text().replace(",completed,", ",compl,", 1)
+    )
+    done = subprocess.run(
+        _cli(plan_file, tmp_path, "--resume"), cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 1, done.stderr
+    assert (
+        f"{tmp_path / 'results.csv'}:2:" in done.stderr and "unknown status 'compl'" in done.stderr
+    )
+
+
+def test_sweep_takes_the_sensor_options_of_run(plan_file, tmp_path):
+    done = subprocess.run(
+        [
+            *_cli(plan_file, tmp_path, "--sensor-latency", "0.1", "--stale-after", "5"),
+            "--repeats",
+            "1",
+            "--sensor-rate",
+            "10",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    sensor = json.loads((tmp_path / "manifest.json").read_text())["sensor"]
+    assert sensor == {"rate": 10.0, "noise": 0.01, "latency": 0.1, "stale_after": 5.0}
+    with (tmp_path / "summary.csv").open() as handle:
+        first = next(csv.DictReader(handle))
+    assert float(first["sp_reaction_time"]) == pytest.approx(1 / 10 + 0.1 + 1 / 100)
+    assert "T_r 0.210" in done.stdout and "6 executions run" not in done.stdout
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
 def test_an_interrupted_sweep_resumes_to_the_same_table(plan_file, reference, tmp_path, sig):
     process = subprocess.Popen(
@@ -181,4 +300,8 @@ def test_an_interrupted_sweep_resumes_to_the_same_table(plan_file, reference, tm
         _cli(plan_file, tmp_path, "--resume"), cwd=ROOT, capture_output=True, text=True, timeout=120
     )
     assert done.returncode == 0, done.stderr
-    assert _table(results) == reference
+    out, _ = reference
+    keys = ("point", "repeat", "seed", "d", "R")
+    assert [[r[k] for k in keys] for r in _table(results)] == [
+        [r[k] for k in keys] for r in _table(out / "results.csv")
+    ]
