@@ -37,7 +37,7 @@ defaults:
   reaction_distance: 0.15   # t [m]: the robot reacts when the operator comes this close
   inflation_radius: 0.10    # R [m]: clearance kept by replanned paths (d = t - R = 0.05 m)
   planner: RRTConnect
-  planning_time: 1.0        # [s] per segment
+  planning_budget: 20000    # validity checks per planned motion (planners stop on work, not time)
 
 segments:
   # 1. From stand-by to above the first component: a large motion that may meet the operator.

@@ -25,7 +25,8 @@ class SegmentJob:
         start: configuration the segment starts from [rad] (where the arm actually is).
         targets: the resolved configuration of each of the plan's targets, in order [rad].
         velocity_limits: [rad/s], acceleration_limits: [rad/s^2], scaling applied.
-        planner: OMPL planner name; planning_time: its budget [s]; seed: its seed (> 0).
+        planner: OMPL planner name; planning_budget: its budget [validity checks];
+            planning_time: its wall-clock guard [s]; seed: its seed (> 0).
         retime: time-parameterisation options (sample step).
         gripper_width: the gripper's width when the segment starts [m], or None.
     """
@@ -39,6 +40,7 @@ class SegmentJob:
     velocity_limits: FloatArray
     acceleration_limits: FloatArray
     planner: str
+    planning_budget: int
     planning_time: float
     seed: int
     retime: RetimeOptions

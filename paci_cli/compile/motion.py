@@ -10,6 +10,7 @@ from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
 from paci_cli.kin.cartesian import LineFailed, follow_line
 from paci_cli.kin.planning import (
     NoPathFound,
+    PlannerGuardExceeded,
     PlannerOptions,
     densify,
     padded_check,
@@ -28,7 +29,9 @@ def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) ->
 
     Motions keep a clearance margin from obstacles (see :func:`kin.planning.padded_check`).
     """
-    options = PlannerOptions(planner=job.planner, time_limit=job.planning_time, seed=job.seed)
+    options = PlannerOptions(
+        planner=job.planner, budget=job.planning_budget, guard=job.planning_time, seed=job.seed
+    )
     check = padded_check(job.world, start, goal)
     try:
         result = plan_joint_path(check, start, goal, job.robot.lower, job.robot.upper, options)
@@ -37,7 +40,14 @@ def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) ->
             "no-path",
             str(exc),
             loc,
-            "raise planning_time, try another planner, or move the goal away from obstacles",
+            "raise planning_budget, try another planner, or move the goal away from obstacles",
+        ) from None
+    except PlannerGuardExceeded as exc:
+        raise SegmentFailed(
+            "planner-guard",
+            str(exc),
+            loc,
+            "raise planning_time (the guard), or lower planning_budget",
         ) from None
     s = job.stats
     job.stats = s.model_copy(

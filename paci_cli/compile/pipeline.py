@@ -148,10 +148,12 @@ class _Compiler:
         if isinstance(plan, MotionSpec) and salt == 0:
             v_scale *= plan.velocity_scale
             a_scale *= plan.acceleration_scale
-        planner, budget = task.defaults.planner, task.defaults.planning_time
+        planner, guard = task.defaults.planner, task.defaults.planning_time
+        budget = task.defaults.planning_budget
         if isinstance(plan, PlannedMotionSpec) and salt == 0:
             planner = plan.planner or planner
-            budget = plan.planning_time or budget
+            guard = plan.planning_time or guard
+            budget = plan.planning_budget or budget
         return SegmentJob(
             loaded=self.loaded,
             index=index,
@@ -162,7 +164,8 @@ class _Compiler:
             velocity_limits=self.robot.velocity_limits * v_scale,
             acceleration_limits=self.robot.acceleration_limits * a_scale,
             planner=planner,
-            planning_time=budget,
+            planning_budget=budget,
+            planning_time=guard,
             seed=_segment_seed(self.options.seed, index, salt),
             retime=self.retime,
         )

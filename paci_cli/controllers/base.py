@@ -2,15 +2,18 @@
 
 A controller decides the robot's path rate (1: follow the reference, 0: stop) and may replace
 the reference (replan, reconnect). It never prints or records: it tells the segment, which
-emits events through the run's observers.
+emits events through the run's observers. What a controller may ask of its segment is the
+narrow :class:`SegmentServices` protocol, nothing more.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, ClassVar, NamedTuple
+from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple, Protocol
 
 if TYPE_CHECKING:
-    from paci_cli.run.segment import SegmentRun
+    from paci_cli.behaviors.base import SafetyDistances
+    from paci_cli.run.detours import Attempt, Problem
+    from paci_cli.run.replanning import OnlinePlanning
 
 
 class Situation(NamedTuple):
@@ -27,14 +30,52 @@ class Situation(NamedTuple):
     stopped: bool
 
 
+class SegmentServices(Protocol):
+    """What a controller may use of the segment it runs in."""
+
+    @property
+    def distances(self) -> SafetyDistances:
+        """The segment's safety distances [m]."""
+
+    @property
+    def online_planning(self) -> OnlinePlanning:
+        """The online planner's settings (budget, latency, retry policy)."""
+
+    @property
+    def noise_allowance(self) -> float:
+        """How much closer than a detour's inflation the sensed human may seem [m]."""
+
+    def emit(self, kind: str, t: float, **fields: Any) -> None:
+        """Record an event of this segment."""
+
+    def set_alert(self, on: bool, t: float, distance: float) -> None:
+        """Switch the operator alarm on or off."""
+
+    def problem(self) -> Problem:
+        """The planning problem as it stands now: the robot's stop and the sensed human."""
+
+    def attempt(self, t: float, distance: float, reconnect: bool, trigger: str) -> Attempt:
+        """Compute a way around from the current stop (not yet followed)."""
+
+    def adopt(self, attempt: Attempt, t: float) -> None:
+        """Report a finished attempt; a successful one becomes the path followed from now."""
+
+
 class Controller:
-    """Base of the high-level controllers."""
+    """Base of the high-level controllers.
+
+    Class attributes a controller module declares, read by the rest of paci (telemetry, docs):
+    ``kind`` (its name in task files), ``moves`` (False for controllers that keep the robot
+    still) and ``telemetry`` (extra columns it records beside its cost, with units).
+    """
 
     kind: ClassVar[str] = ""
     moves: ClassVar[bool] = True
     """False for controllers that keep the robot still (allowed contact, fail-safe)."""
+    telemetry: ClassVar[tuple[str, ...]] = ()
+    """Names of the per-cycle values :meth:`values` returns, recorded in telemetry.csv."""
 
-    def __init__(self, segment: SegmentRun) -> None:
+    def __init__(self, segment: SegmentServices) -> None:
         self.segment = segment
         self.blocked = False
         """True while this controller holds the robot because of an obstacle."""
@@ -54,3 +95,7 @@ class Controller:
 
     def terminate(self, now: float) -> None:
         """Called when another controller takes over (or the segment ends)."""
+
+    def values(self) -> tuple[float, ...]:
+        """This cycle's values of the :attr:`telemetry` columns."""
+        return ()

@@ -2,61 +2,112 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
-from paci_cli.controllers.base import Controller, Situation
+from paci_cli.controllers.base import Controller, SegmentServices, Situation
 
-RETRY_AFTER = 2.0
-"""Wait this long [s] after a failed attempt, or a virtual collision, before planning again."""
+if TYPE_CHECKING:
+    from paci_cli.run.detours import Attempt, Problem
 
 
 class Replan(Controller):
-    """From the stop, plan to the segment goal around the obstacle inflated by R; follow it."""
+    """From the stop, plan to the segment goal around the obstacle inflated by R; follow it.
+
+    States: ``stopping`` (stop, then pose a problem at rest), ``planning`` (the attempt's
+    simulated latency: the robot stays stopped), ``following`` (the detour). A failed attempt
+    waits (backing off) and poses its problem again only once it changed; after
+    ``max_failures`` failed attempts in a segment the controller stops trying.
+    """
 
     kind: ClassVar[str] = "replan"
     reconnect: ClassVar[bool] = False
 
+    def __init__(self, segment: SegmentServices) -> None:
+        super().__init__(segment)
+        self.settings = segment.online_planning
+        self.state = "stopping"
+        self.failures = 0
+        """Consecutive failed attempts in this segment."""
+        self.next_attempt = float("-inf")
+        self.failed: Problem | None = None
+        """The last problem that failed (not posed again until it changes)."""
+        self.pending: Attempt | None = None
+        self.inflation = segment.distances.inflation
+        self.rejoin_time = float("inf")
+        self.trigger = "first attempt"
+
     def initialise(self, now: float) -> None:
-        """Stop first; plan once at rest."""
+        """Stop first; plan once at rest (a failed controller keeps its retry time)."""
         super().initialise(now)
         self.state = "stopping"
-        # a controller that failed keeps its retry time when it is activated again
-        self.next_attempt = max(now, getattr(self, "next_attempt", now))
+        self.pending = None
         self.inflation = self.segment.distances.inflation
-        self.rejoin_time = float("inf")
 
     @property
     def committed(self) -> bool:
-        """Following its own detour."""
-        return self.state == "following"
+        """Planning, or following its own detour."""
+        return self.state in ("planning", "following")
 
     def update(self, situation: Situation) -> float:
-        """Stop, plan around, follow; a virtual collision (closer than R) stops and replans."""
+        """Stop, plan around (taking the attempt's latency), follow; stop on a virtual collision."""
         if self.state == "following":
             # a detour keeps R from the human as sensed when it was planned; later samples move
             # by the sensor noise, so only coming closer than R minus that is a virtual collision
-            if situation.distance < self.inflation - self.segment.run.noise_allowance:
+            if situation.distance < self.inflation - self.segment.noise_allowance:
                 self.segment.emit(
                     "virtual_collision",
                     situation.t,
-                    distance=situation.distance,
-                    inflation=self.inflation,
+                    distance=round(situation.distance, 4),
+                    inflation=round(self.inflation, 4),
                 )
                 self.state = "stopping"
                 self.blocked = True
-                self.next_attempt = situation.t + RETRY_AFTER
+                self.failed = None
+                self.trigger = "virtual collision"
+                self.next_attempt = situation.t + self._wait(1)
                 return 0.0
             self.blocked = False
             return 1.0
         self.blocked = True
-        if not situation.stopped or situation.t < self.next_attempt:
+        if self.state == "planning":
+            return self._finish(situation.t)
+        if not situation.stopped or situation.t < self.next_attempt - 1e-9:
             return 0.0
-        detour = self.segment.plan_around(situation, reconnect=self.reconnect)
-        if detour is None:
-            self.next_attempt = situation.t + RETRY_AFTER
+        if self.failures >= self.settings.max_failures:
             return 0.0
-        self.inflation = detour.inflation
-        self.rejoin_time = detour.rejoin_time
+        problem = self.segment.problem()
+        if self.failed is not None:
+            change = self.failed.change(problem, self.segment.noise_allowance)
+            if change is None:
+                return 0.0
+            self.trigger = change
+        self.pending = self.segment.attempt(
+            situation.t, situation.distance, self.reconnect, self.trigger
+        )
+        self.state = "planning"
+        return self._finish(situation.t)
+
+    def _finish(self, t: float) -> float:
+        """Once the pending attempt's latency has passed: follow its detour, or back off."""
+        attempt = self.pending
+        if attempt is None or t < attempt.ready - 1e-9:
+            return 0.0
+        self.pending = None
+        self.segment.adopt(attempt, t)
+        if attempt.detour is None:
+            self.failures += 1
+            self.failed = attempt.problem
+            self.next_attempt = t + self._wait(self.failures)
+            self.state = "stopping"
+            return 0.0
+        self.failures = 0
+        self.failed = None
+        self.trigger = "first attempt"
+        self.inflation = attempt.detour.inflation
+        self.rejoin_time = attempt.detour.rejoin_time
         self.state = "following"
         self.blocked = False
         return 1.0
+
+    def _wait(self, failures: int) -> float:
+        return self.settings.retry_after(failures)

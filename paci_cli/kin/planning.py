@@ -18,44 +18,52 @@ import numpy as np
 
 from paci_cli.kin.collision import CollisionWorld
 from paci_cli.kin.robot import FloatArray
-from paci_cli.spec.planners import OPTIMIZING_PLANNERS
-
-PLANNER_ITERATIONS: dict[str, int] = {}
-"""Termination-condition evaluations of the last run of each planner (for calibration)."""
 
 StateCheck = Callable[[FloatArray], bool]
 """True when a configuration is free (not in collision)."""
+
+
+DEFAULT_BUDGET = 20_000
+"""Validity checks an offline planner may spend on one motion (``planning_budget``)."""
+
+DEFAULT_GUARD = 60.0
+"""Wall-clock guard of one planner call [s]: reaching it is an error, never a result."""
 
 
 @dataclass(frozen=True, slots=True)
 class PlannerOptions:
     """Tunables of :func:`plan_joint_path`.
 
+    The planner stops on work, not on the clock: after ``budget`` validity checks (or as soon
+    as a non-optimising planner has a path), so that a seed gives the same path on any machine
+    and under any load. ``guard`` only ends a runaway call with :class:`PlannerGuardExceeded`.
+
     Attributes:
         planner: name of an ``ompl.geometric`` planner.
-        time_limit: planning budget [s].
+        budget: validity checks the planner may spend [-] (optimising planners spend it all).
+        guard: wall-clock guard [s]; reaching it raises, it never changes a result silently.
         resolution: joint-space step of collision checks along a motion [rad].
         planner_range: longest tree edge for planners that take one [rad].
         seed: OMPL random seed (> 0); the same seed gives the same path.
         densify_step: largest joint step of the returned path [rad].
         shortcut_tries: random shortcuts tried between points along the path (after the
             vertex string pulling); 0 keeps the string-pulled path.
-        iterations_per_second: iteration budget of optimizing planners per second of
-            ``time_limit`` (they stop on this count, so that a seed reproduces).
     """
 
     planner: str = "RRTConnect"
-    time_limit: float = 1.0
+    budget: int = DEFAULT_BUDGET
+    guard: float = DEFAULT_GUARD
     resolution: float = 0.02
     planner_range: float = 0.5
     seed: int = 1
     densify_step: float = 0.05
     shortcut_tries: int = 100
-    iterations_per_second: int = 10000
 
     def __post_init__(self) -> None:
-        if self.time_limit <= 0 or self.resolution <= 0 or self.densify_step <= 0:
-            raise ValueError("time_limit, resolution and densify_step must be > 0")
+        if self.budget < 1:
+            raise ValueError("the planning budget must be at least one validity check")
+        if self.guard <= 0 or self.resolution <= 0 or self.densify_step <= 0:
+            raise ValueError("guard, resolution and densify_step must be > 0")
         if self.seed <= 0:
             raise ValueError("OMPL seeds must be > 0")
 
@@ -83,15 +91,28 @@ class PathResult(NamedTuple):
 
 
 class NoPathFound(Exception):
-    """The planner found no path within its budget."""
+    """The planner found no path within its budget of validity checks."""
 
-    def __init__(self, planner: str, time_limit: float, validity_checks: int) -> None:
+    def __init__(self, planner: str, budget: int, validity_checks: int) -> None:
         super().__init__(
-            f"{planner} found no collision-free path in {time_limit:g} s "
-            f"({validity_checks} configurations checked)"
+            f"{planner} found no collision-free path within its budget of {budget} "
+            f"validity checks ({validity_checks} configurations checked in all)"
         )
         self.planner = planner
-        self.time_limit = time_limit
+        self.budget = budget
+        self.validity_checks = validity_checks
+
+
+class PlannerGuardExceeded(Exception):
+    """The wall-clock guard ended a planner call before its work budget was spent."""
+
+    def __init__(self, planner: str, guard: float, validity_checks: int, budget: int) -> None:
+        super().__init__(
+            f"{planner} was stopped by its {guard:g} s guard after {validity_checks} of its "
+            f"{budget} validity checks: the result would depend on this machine's speed"
+        )
+        self.planner = planner
+        self.guard = guard
         self.validity_checks = validity_checks
 
 
@@ -185,7 +206,7 @@ def padded_check(world: CollisionWorld, start: FloatArray, goal: FloatArray) -> 
 
 
 def _ompl_plan(
-    check: StateCheck,
+    check: _Counter,
     start: FloatArray,
     goal: FloatArray,
     lower: FloatArray,
@@ -227,23 +248,25 @@ def _ompl_plan(
         a[i] = float(start[i])
         b[i] = float(goal[i])
     setup.setStartAndGoalStates(a, b)
-    count = [0]
+    limit = check.calls + options.budget
+    deadline = time.monotonic() + options.guard  # a guard only: reaching it raises below
+    guarded = [False]
 
-    def out_of_iterations() -> bool:
-        count[0] += 1
-        return count[0] > options.iterations_per_second * options.time_limit
+    def finished() -> bool:
+        if check.calls >= limit:
+            return True
+        if time.monotonic() >= deadline:
+            guarded[0] = True
+            return True
+        return False
 
-    if options.planner in OPTIMIZING_PLANNERS:
-        # anytime planners improve until stopped: stop them on a count, not on the clock, so
-        # a seed reproduces on any machine; the clock (3x the budget) only guards against hangs
-        by_count = ob.PlannerTerminationCondition(out_of_iterations)
-        stop = ob.plannerOrTerminationCondition(
-            by_count, ob.timedPlannerTerminationCondition(3.0 * options.time_limit)
-        )
-    else:
-        stop = ob.timedPlannerTerminationCondition(options.time_limit)
+    stop = ob.PlannerTerminationCondition(finished)
     setup.solve(stop)
-    PLANNER_ITERATIONS[options.planner] = count[0]
+    if guarded[0]:
+        del setup, planner, info, space, stop
+        raise PlannerGuardExceeded(
+            options.planner, options.guard, check.calls - (limit - options.budget), options.budget
+        )
     if not setup.haveExactSolutionPath():
         del setup, planner, info, space, stop
         return None
@@ -265,12 +288,13 @@ def plan_joint_path(
 ) -> PathResult:
     """Find a collision-free joint path from ``start`` to ``goal`` (both must be free).
 
-    The direct motion is tried first; otherwise the chosen OMPL planner runs within its time
-    budget and the path is shortened (string pulling over its vertices, then seeded random
-    shortcuts between points along it). The result is densified.
+    The direct motion is tried first; otherwise the chosen OMPL planner runs within its budget
+    of validity checks and the path is shortened (string pulling over its vertices, then seeded
+    random shortcuts between points along it). The result is densified.
 
     Raises:
         NoPathFound: the planner found nothing within its budget.
+        PlannerGuardExceeded: the wall-clock guard stopped the planner first.
     """
     options = options or PlannerOptions()
     check = _Counter(free)
@@ -282,7 +306,7 @@ def plan_joint_path(
     raw = _ompl_plan(check, start, goal, lower, upper, options)
     planning = time.perf_counter() - began
     if raw is None:
-        raise NoPathFound(options.planner, options.time_limit, check.calls)
+        raise NoPathFound(options.planner, options.budget, check.calls)
     raw[0], raw[-1] = start, goal
     began = time.perf_counter()
     short = shortcut(raw, check, options.resolution)

@@ -132,6 +132,19 @@ class _ConstAccelProfile:
         return q, q_s * v[:, None], q_ss * (v * v)[:, None] + q_s * u[:, None]
 
 
+def _gridpoint_count(length: float, options: RetimeOptions) -> int:
+    return int(
+        np.clip(length * options.gridpoints_per_rad, options.min_gridpoints, options.max_gridpoints)
+    )
+
+
+def retime_gridpoints(path: FloatArray, options: RetimeOptions | None = None) -> int:
+    """TOPP-RA gridpoints :func:`retime_path` uses for ``path`` (0 for a path at one point)."""
+    options = options or RetimeOptions()
+    length = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    return 0 if length <= 1e-9 else _gridpoint_count(length, options)
+
+
 def retime_path(
     path: FloatArray,
     velocity_limits: FloatArray,
@@ -160,9 +173,7 @@ def retime_path(
         return hold(path[0], 0.0, options.step)
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
     spline = toppra.SplineInterpolator(s, path)
-    count = int(
-        np.clip(s[-1] * options.gridpoints_per_rad, options.min_gridpoints, options.max_gridpoints)
-    )
+    count = _gridpoint_count(float(s[-1]), options)
     gridpoints = np.linspace(0.0, s[-1], count)
     gridpoints[-1] = spline.path_interval[1]
     instance = algo.TOPPRA(

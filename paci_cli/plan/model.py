@@ -6,6 +6,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from paci_cli.behaviors.base import SafetyDistances
+
 PLAN_FORMAT = "paci-plan"
 PLAN_VERSION = 1
 
@@ -83,6 +85,15 @@ class CostRef(_Model):
     dist: float
     delay: float
 
+    def evaluate(self, inverse_distance: float, delay: float) -> float:
+        """Paper Eq. 1: C_base + C_dist / distance + C_delay · delay.
+
+        Args:
+            inverse_distance: 1 / separation [1/m] (0 with nobody sensed).
+            delay: time stopped by an obstacle in this segment [s].
+        """
+        return self.base + self.dist * inverse_distance + self.delay * delay
+
 
 class BehaviorRef(_Model):
     """A segment's resolved behaviour: controllers, full cost table and distances [m]."""
@@ -94,6 +105,16 @@ class BehaviorRef(_Model):
     inflation_radius: float
     emergency_distance: float
     alert_distance: float
+
+    @property
+    def distances(self) -> SafetyDistances:
+        """The four distances as the one type the rest of paci uses [m]."""
+        return SafetyDistances(
+            self.reaction_distance,
+            self.inflation_radius,
+            self.emergency_distance,
+            self.alert_distance,
+        )
 
 
 class TrajectoryRef(_Model):
@@ -118,17 +139,19 @@ class ToolRef(_Model):
 class StatsRef(_Model):
     """How a segment was planned.
 
-    Times in seconds; lengths in rad (joint space). ``straight_line``: the direct motion was
-    free and no planner ran.
+    Lengths in rad (joint space). ``straight_line``: the direct motion was free and no planner
+    ran. The measured times [s] (``ik_s`` … ``retiming_s``) are diagnostics of this compile:
+    they are kept in memory for the timing table but never written, so that the same task and
+    seed give the same plan file byte for byte.
     """
 
     planner: str | None = None
     straight_line: bool = False
     validity_checks: int = 0
-    ik_s: float = 0.0
-    planning_s: float = 0.0
-    shortening_s: float = 0.0
-    retiming_s: float = 0.0
+    ik_s: float = Field(default=0.0, exclude=True)
+    planning_s: float = Field(default=0.0, exclude=True)
+    shortening_s: float = Field(default=0.0, exclude=True)
+    retiming_s: float = Field(default=0.0, exclude=True)
     path_length: float = 0.0
     straight_length: float = 0.0
 
@@ -189,7 +212,8 @@ class Plan(_Model):
     robot: RobotRef
     scene: list[ObstacleRef]
     segments: list[SegmentRef]
-    timings: dict[str, float]
-    """Compile time per stage [s]: load, resolve, ik, planning, shortening, retiming, total."""
+    timings: dict[str, float] = Field(default_factory=dict, exclude=True)
+    """Compile time per stage [s]: load, resolve, ik, planning, shortening, retiming, total
+    (diagnostics of this compile: not written to the plan file)."""
     content_sha256: str = ""
     """sha256 of the plan without this field; a reader refuses a plan that does not match."""

@@ -1,14 +1,14 @@
-"""Following a sampled trajectory with a path-rate σ ∈ [0, 1]: stops and resumes within limits.
+"""Following a sampled trajectory at a path rate σ ∈ [0, 1]: stops and resumes within limits.
 
-The robot is at reference time τ of the trajectory and advances it at rate σ (σ = 1: as
-planned; σ = 0: stopped). Joint velocity and acceleration are then
-
-    qd = qd_ref(τ) σ,      qdd = qdd_ref(τ) σ² + qd_ref(τ) σ̇,
-
-so σ ≤ 1 keeps the velocity within the trajectory's own limits. Each cycle the new rate is
-chosen, in discrete form, so that the commanded velocity changes by at most a_max·dt on every
-joint; keeping the rate is always admissible (the reference keeps the limits itself), so a stop
-decelerates along the path as fast as the limits allow, never faster, and never leaves it.
+The robot is at reference time τ of the trajectory; each control cycle of length dt it advances
+the reference by Δ = σ·dt (σ = 1: as planned; σ = 0: stopped) and the drive is commanded the
+position q(τ + Δ). A drive sees its commands as positions, so the limits are kept on their
+finite differences: the commanded velocity of a cycle is v_k = (q_k − q_{k−1}) / dt and its
+acceleration (v_k − v_{k−1}) / dt. Each cycle Δ is the value nearest the controller's target
+whose acceleration stays within the joint limits on every joint. Keeping the rate is admissible
+wherever the reference keeps the limits itself, so a stop decelerates along the path as fast as
+the limits allow — also one that begins while the path still accelerates — never faster, and
+never leaves the path. At σ = 1 on the plan's samples the commands are exactly those samples.
 """
 
 from __future__ import annotations
@@ -23,9 +23,16 @@ from paci_cli.kin.robot import FloatArray
 Reference = SampledTrajectory
 """A path the robot follows: times [s] at a fixed step, q [rad], qd [rad/s], qdd [rad/s²]."""
 
+BISECTIONS = 12
+"""Halvings of the search for the admissible advance nearest the target (dt / 4096)."""
+
 
 class Command(NamedTuple):
-    """One control cycle's joint command: q [rad], qd [rad/s], qdd [rad/s²]."""
+    """One control cycle's joint command: q [rad], qd [rad/s], qdd [rad/s²].
+
+    ``qd`` and ``qdd`` are the finite differences of the commanded positions, as a drive
+    receiving ``q`` every cycle sees them.
+    """
 
     q: FloatArray
     qd: FloatArray
@@ -33,26 +40,40 @@ class Command(NamedTuple):
 
 
 class Follower:
-    """Tracks a :class:`Reference` at rate σ, within the joint acceleration limits."""
+    """Tracks a :class:`Reference` at rate σ, within the joint acceleration limits.
 
-    MARGIN = 0.95
-    """Fraction of the acceleration limits a rate change may use (the rest absorbs the
-    approximations of one control step)."""
+    Args:
+        reference: the trajectory to follow (it starts where the robot is).
+        acceleration_limits: the drive's limits [rad/s²], per joint.
+        initial: the last command the drive received (default: at rest at the reference's
+            start), so that the first cycles keep the limits relative to it.
+    """
 
-    def __init__(self, reference: Reference, acceleration_limits: FloatArray) -> None:
+    MARGIN = 0.999
+    """Fraction of the acceleration limits a change of rate may use (rounding of telemetry)."""
+
+    def __init__(
+        self,
+        reference: Reference,
+        acceleration_limits: FloatArray,
+        initial: Command | None = None,
+    ) -> None:
         self.reference = reference
         self.limits = acceleration_limits * self.MARGIN
         self.tau = 0.0
         self.sigma = 0.0
+        self._advance = 0.0
         self._duration = reference.duration
         self._step = reference.step
         self._inverse_step = 1.0 / self._step
         self._n = len(reference.t)
-        self._q, self._qd, self._qdd = reference.q, reference.qd, reference.qdd
-        self._here = (reference.q[0], reference.qd[0], reference.qdd[0])
-        self.last = Command(
-            reference.q[0].copy(), np.zeros_like(reference.q[0]), np.zeros_like(reference.q[0])
-        )
+        self._index: int | None = 0
+        """Sample index of τ while τ is on a sample, else None."""
+        self._q, self._qd = reference.q, reference.qd
+        if initial is None:
+            start = reference.q[0].copy()
+            initial = Command(start, np.zeros_like(start), np.zeros_like(start))
+        self.last = initial
 
     @property
     def done(self) -> bool:
@@ -66,75 +87,92 @@ class Follower:
 
     def progress(self) -> float:
         """Fraction of the reference done [0, 1]."""
-        duration = self.reference.duration
+        duration = self._duration
         return 1.0 if duration <= 0 else min(1.0, self.tau / duration)
 
-    def _sample(self, tau: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        q_, qd_, qdd_ = self._q, self._qd, self._qdd
+    def position(self, tau: float) -> FloatArray:
+        """The reference's position at time ``tau`` [rad] (cubic Hermite between samples)."""
+        q_, qd_ = self._q, self._qd
         if self._n == 1 or tau <= 0:
-            return q_[0], qd_[0], qdd_[0]
+            return q_[0]  # type: ignore[no-any-return]
         if tau >= self._duration:
-            return q_[-1], qd_[-1], qdd_[-1]
+            return q_[-1]  # type: ignore[no-any-return]
         x = tau * self._inverse_step
         i = int(x + 0.5)
-        if -1e-9 < x - i < 1e-9:  # on a sample (the common case: full speed at the plan's step)
-            return q_[i], qd_[i], qdd_[i]
-        h = self._step
+        if -1e-9 < x - i < 1e-9:
+            return q_[i]  # type: ignore[no-any-return]
         i = min(int(x), self._n - 2)
         s = x - i
-        ref = self.reference
-        # cubic Hermite on q with the sampled velocities: C1, exact at the samples
-        h00 = 2 * s**3 - 3 * s**2 + 1
-        h10 = s**3 - 2 * s**2 + s
-        h01 = -2 * s**3 + 3 * s**2
-        h11 = s**3 - s**2
-        q = h00 * ref.q[i] + h10 * h * ref.qd[i] + h01 * ref.q[i + 1] + h11 * h * ref.qd[i + 1]
-        qd = ref.qd[i] + s * (ref.qd[i + 1] - ref.qd[i])
-        qdd = ref.qdd[i] + s * (ref.qdd[i + 1] - ref.qdd[i])
-        return q, qd, qdd
+        h = self._step
+        s2 = s * s
+        s3 = s2 * s
+        return (  # type: ignore[no-any-return]
+            (2 * s3 - 3 * s2 + 1) * q_[i]
+            + (s3 - 2 * s2 + s) * h * qd_[i]
+            + (3 * s2 - 2 * s3) * q_[i + 1]
+            + (s3 - s2) * h * qd_[i + 1]
+        )
 
-    def _admissible(self, v0: FloatArray, qd1: FloatArray, dt: float) -> tuple[float, float]:
-        """Rates σ1 ∈ [0, 1] whose commanded velocity qd1·σ1 is within a·dt of v0."""
-        moving = np.abs(qd1) >= 1e-9
-        if not moving.any():
-            return 0.0, 1.0
-        step = self.limits[moving] * dt
-        a = (v0[moving] - step) / qd1[moving]
-        b = (v0[moving] + step) / qd1[moving]
-        return max(0.0, float(np.max(np.minimum(a, b)))), min(1.0, float(np.min(np.maximum(a, b))))
+    def _excess(self, advance: float, dt: float) -> tuple[float, FloatArray]:
+        """(largest |Δv| / (a·dt) over the joints, the position) for an advance Δ [s]."""
+        q = self.position(min(self._duration, self.tau + advance))
+        v = (q - self.last.q) / dt
+        return float(np.max(np.abs(v - self.last.qd) / (self.limits * dt))), q
+
+    def _choose(self, target: float, dt: float) -> tuple[float, FloatArray]:
+        """The admissible advance nearest ``target`` [s] and the position it reaches."""
+        excess, q = self._excess(target, dt)
+        if excess <= 1.0:
+            return target, q
+        low = self._advance
+        low_excess, low_q = self._excess(low, dt)
+        if low_excess > 1.0:  # keeping the rate is not admissible (rare): least excess
+            candidates = [low + (target - low) * k / 8 for k in range(9)]
+            scored = [(*self._excess(c, dt), c) for c in candidates]
+            best = min(scored, key=lambda s: s[0])
+            return best[2], best[1]
+        high = target
+        for _ in range(BISECTIONS):
+            middle = 0.5 * (low + high)
+            excess, q = self._excess(middle, dt)
+            if excess <= 1.0:
+                low, low_q = middle, q
+            else:
+                high = middle
+        return low, low_q
 
     def step(self, dt: float, target_sigma: float) -> Command:
-        """Advance one control cycle of ``dt`` [s] towards rate ``target_sigma`` (0 or 1).
-
-        The new rate σ1 is the one nearest the target whose commanded velocity
-        qd_ref(τ1)·σ1 differs from the current command by at most a_max·dt on every joint.
-        """
+        """Advance one control cycle of ``dt`` [s] towards rate ``target_sigma`` ∈ [0, 1]."""
+        previous = self.last
         if self.done:
-            q = self.reference.q[-1]
+            q = self._q[-1]
             self.sigma = 0.0
-            self.last = Command(q.copy(), np.zeros_like(q), np.zeros_like(q))
+            self._advance = 0.0
+            v = np.zeros_like(q)
+            self.last = Command(q.copy(), v, (v - previous.qd) / dt)
             return self.last
-        v0 = self.last.qd
-        sigma0 = self.sigma
-        if target_sigma == sigma0:
-            sigma = sigma0
-        elif self.tau == 0.0:  # at rest at the start, where the reference itself is at rest
-            sigma = target_sigma
+        target = min(1.0, max(0.0, target_sigma)) * dt
+        index = self._index
+        on_samples = index is not None and abs(self._step - dt) < 1e-12
+        if on_samples and target == dt and abs(self._advance - dt) < 1e-12:
+            # full speed on the plan's own samples: the plan keeps the limits itself
+            advance = dt
+            index = min(index + 1, self._n - 1)  # type: ignore[operator]
+            q = self._q[index]
+            self.tau = index * self._step
+        elif target == self._advance == 0.0 and not previous.qd.any():
+            advance, q = 0.0, previous.q  # at rest and staying so
         else:
-            _, qd1, _ = self._sample(min(self._duration, self.tau + sigma0 * dt))
-            low, high = self._admissible(v0, qd1, dt)
-            sigma = sigma0 if low > high else min(max(target_sigma, low), high)
-        if sigma0 > 0.0 or sigma > 0.0:
-            # at a constant rate (and at the start), exactly rate·dt: at σ = 1 the robot is on
-            # the plan's own samples; while the rate changes, by the old rate, which is where
-            # the admissible interval was computed
-            constant = sigma == sigma0 or self.tau == 0.0
-            advance = sigma * dt if constant else sigma0 * dt
+            advance, q = self._choose(target, dt)
             self.tau = min(self._duration, self.tau + advance)
-            self._here = self._sample(self.tau)
-        self.sigma = sigma
-        q, qd, qdd_ref = self._here
-        command_qd = qd * sigma
-        qdd = qdd_ref * (sigma * sigma) if sigma == sigma0 else (command_qd - v0) / dt
-        self.last = Command(q, command_qd, qdd)
+            x = self.tau * self._inverse_step
+            nearest = int(x + 0.5)
+            index = nearest if abs(x - nearest) < 1e-9 else None
+            if index is not None:
+                self.tau = index * self._step
+        self._index = index
+        self._advance = advance
+        self.sigma = advance / dt
+        v = (q - previous.q) / dt
+        self.last = Command(q, v, (v - previous.qd) / dt)
         return self.last

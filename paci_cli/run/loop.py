@@ -23,11 +23,13 @@ from paci_cli.behaviors import BEHAVIORS
 from paci_cli.errors import Diagnostic, UserError
 from paci_cli.human.sensor import Sensor, SensorOptions, SensorReading
 from paci_cli.human.trace import HumanTrace
-from paci_cli.kin.collision import DistanceQuery, ObstacleShape
+from paci_cli.kin.collision import CollisionWorld, DistanceQuery, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.plan.model import BehaviorRef, CostRef, Plan
+from paci_cli.run.follower import Command
+from paci_cli.run.latency import LatencyModel
 from paci_cli.run.recorder import RunRecorder
-from paci_cli.run.replanning import OnlinePlanning, warm_up
+from paci_cli.run.replanning import OnlinePlanning, Work, warm_up
 from paci_cli.run.segment import SegmentRun
 
 PAYLOAD_RADIUS = 0.026
@@ -69,6 +71,17 @@ class RunOptions:
 
 
 @dataclass
+class RunDiagnostics:
+    """Wall-clock measurements of a run (benchmarks, ``--verbose``): never in its results.
+
+    Attributes:
+        planning: (kind, succeeded, wall time [s]) of every online planning attempt.
+    """
+
+    planning: list[tuple[str, bool, float]] = field(default_factory=list)
+
+
+@dataclass
 class RunContext:
     """What the segments and controllers share during a run."""
 
@@ -82,10 +95,12 @@ class RunContext:
     online_planning: OnlinePlanning
     recorder: RunRecorder | None
     reading: SensorReading
+    latency_model: LatencyModel = field(default_factory=LatencyModel)
     noise_allowance: float = 0.005
     """How much closer than a detour's inflation the sensed human may seem before it counts as
     a virtual collision [m]: the sensor noise moves the capsules' ends."""
-    plan_latencies: list[tuple[str, float]] = field(default_factory=list)
+    diagnostics: RunDiagnostics = field(default_factory=lambda: RunDiagnostics())
+    """Wall-clock measurements of this run: never part of its results."""
     detours: list[tuple[str, Any, float, FloatArray]] = field(default_factory=list)
     """(segment id, capsules sensed at planning, inflation kept [m], new path q) per detour."""
     cycle_times: list[float] = field(default_factory=list)
@@ -101,6 +116,13 @@ class RunContext:
         self.events.append(record)
         if self.recorder is not None:
             self.recorder.event(record)
+
+    def planning_latency(self, work: Work) -> float:
+        """Simulated duration of an online planning attempt that did ``work`` [s]."""
+        fixed = self.online_planning.latency
+        if fixed is not None:
+            return fixed
+        return self.latency_model.latency(work.checks, work.gridpoints)
 
     def plan_seed(self, segment: int, attempt: int) -> int:
         """A distinct positive OMPL seed per online planning attempt."""
@@ -184,6 +206,7 @@ def _segment_summary(run: SegmentRun, start: float, end: float) -> dict[str, Any
         "replans": s.replans,
         "reconnects": s.reconnects,
         "failed_plans": s.failed_plans,
+        "planning_time": round(s.planning_time, 4),
     }
 
 
@@ -231,6 +254,9 @@ def run_plan(
         online_planning=options.online_planning,
         recorder=recorder,
         reading=sensor.read(0.0),
+        latency_model=LatencyModel.for_robot(
+            robot.name, len(CollisionWorld(robot, static).geometry.collisionPairs)
+        ),
         noise_allowance=0.005 + 2.0 * getattr(getattr(sensor, "options", None), "noise", 0.0),
     )
     nominal = sum(s.nominal_duration for s in plan.segments)
@@ -249,12 +275,12 @@ def run_plan(
     failsafe_reason: str | None = None
     last_sample = -2
 
-    def start_segment(i: int, now: float) -> SegmentRun:
+    def start_segment(i: int, now: float, previous: Command | None) -> SegmentRun:
         ref = plan.segments[i]
         behavior = ref.behavior
         if ref.id in options.behaviors:
             behavior = _override(behavior, options.behaviors[ref.id])
-        run = SegmentRun(context, ref, behavior, now)
+        run = SegmentRun(context, ref, behavior, now, previous)
         if failsafe_reason is not None:
             run.enter_failsafe(now)
         context.emit(
@@ -269,7 +295,7 @@ def run_plan(
             query.set_carrying(ref.tool.action == "close")
         return run
 
-    current = start_segment(0, 0.0)
+    current = start_segment(0, 0.0, None)
     segment_start = 0.0
     try:
         while True:
@@ -354,7 +380,7 @@ def run_plan(
                 index += 1
                 if index >= len(plan.segments):
                     break
-                current = start_segment(index, end)
+                current = start_segment(index, end, current.follower.last)
                 segment_start = end
             if t >= max_time:
                 status, reason = "timeout", f"the run exceeded {max_time:g} s of simulated time"
@@ -380,7 +406,7 @@ def run_plan(
     end_time = k * step
     if status != "completed" and (not summaries or summaries[-1]["id"] != current.segment.id):
         summaries.append(_segment_summary(current, segment_start, end_time))
-    latencies = [lat for _, lat in context.plan_latencies]
+    attempts = [e for e in context.events if e["type"] in ("replan", "reconnect")]
     summary = {
         "status": status,
         "reason": reason,
@@ -393,8 +419,16 @@ def run_plan(
         "behavior_overrides": options.behaviors,
         "confirm_after": options.confirm_after,
         "segments": summaries,
-        "replans": len(latencies),
-        "replan_latency_ms_max": round(max(latencies) * 1000, 3) if latencies else None,
+        "planning": {
+            "attempts": len(attempts),
+            "failed": sum(1 for e in attempts if not e["ok"]),
+            "validity_checks": sum(e["validity_checks"] for e in attempts),
+            "simulated_time": round(sum(e["latency"] for e in attempts), 4),
+            "budget": options.online_planning.budget,
+            "latency": "model"
+            if options.online_planning.latency is None
+            else options.online_planning.latency,
+        },
     }
     context.emit("run_end", end_time, current.segment.id, status=status, reason=reason)
     if recorder is not None:

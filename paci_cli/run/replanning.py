@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -12,17 +11,22 @@ import numpy as np
 from paci_cli.kin.collision import CapsuleSet, CollisionWorld, ObstacleShape, inflated_obstacles
 from paci_cli.kin.planning import (
     NoPathFound,
+    PlannerGuardExceeded,
     PlannerOptions,
     densify,
     padded_check,
     plan_joint_path,
 )
-from paci_cli.kin.retime import RetimeFailed, RetimeOptions, retime_path
+from paci_cli.kin.retime import RetimeFailed, RetimeOptions, retime_gridpoints, retime_path
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.run.follower import Reference
 
 MIN_INFLATION = 0.005
 """Smallest inflation [m] a replan keeps; closer than this, going around is refused."""
+
+
+DEFAULT_ONLINE_BUDGET = 2_000
+"""Validity checks one online planning attempt may spend (``--planning-budget``)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -31,16 +35,53 @@ class OnlinePlanning:
 
     Attributes:
         planner: OMPL planner name.
-        time_limit: budget per attempt [s].
+        budget: validity checks one attempt's planner may spend [-]; the attempt stops on
+            this count, never on the clock, so a run is the same on any machine.
+        guard: wall-clock guard of one attempt [s]; reaching it ends the run with an error.
         shortcut_tries: random shortcuts after string pulling.
         gridpoints_per_rad: TOPP-RA gridpoints per radian (the result is checked densely and
             slowed down where needed, so fewer gridpoints cost time, never the limits).
+        latency: simulated duration of every attempt [s]; ``None``: the robot's
+            :class:`~paci_cli.run.latency.LatencyModel` from the work done.
+        retry_wait: wait after a first failed attempt [s] (doubling per further failure);
+        retry_max_wait: the longest such wait [s]; max_failures: failed attempts after
+            which a controller stops trying in this segment.
     """
 
     planner: str = "RRTConnect"
-    time_limit: float = 0.01
+    budget: int = DEFAULT_ONLINE_BUDGET
+    guard: float = 10.0
     shortcut_tries: int = 8
     gridpoints_per_rad: float = 50.0
+    latency: float | None = None
+    retry_wait: float = 0.5
+    retry_max_wait: float = 4.0
+    max_failures: int = 8
+
+    def retry_after(self, failures: int) -> float:
+        """Wait before the next attempt after ``failures`` consecutive failed ones [s].
+
+        Doubles from ``retry_wait`` up to ``retry_max_wait``; and an unchanged problem is not
+        posed again at all (:meth:`paci_cli.run.detours.Problem.change`).
+        """
+        return float(min(self.retry_max_wait, self.retry_wait * 2.0 ** max(0, failures - 1)))
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.retry_wait <= self.retry_max_wait or self.max_failures < 1:
+            raise ValueError("retry waits must be 0 < wait <= max wait; max_failures >= 1")
+        if self.budget < 1:
+            raise ValueError("the online planning budget must be at least one validity check")
+        if self.guard <= 0:
+            raise ValueError("the planning guard must be > 0 s")
+        if self.latency is not None and not 0.0 <= self.latency < float("inf"):
+            raise ValueError("a planning latency must be >= 0 s")
+
+
+class Work(NamedTuple):
+    """What an attempt computed: validity checks and retiming gridpoints [-]."""
+
+    checks: int
+    gridpoints: int
 
 
 class Detour(NamedTuple):
@@ -48,19 +89,26 @@ class Detour(NamedTuple):
 
     Attributes:
         reference: the new trajectory; inflation: the clearance it keeps [m];
-        latency: planning and retiming time [s]; validity_checks: configurations checked;
-        rejoin_time: when it is back on the original path [s] (inf for a replan).
+        work: what computing it took; rejoin_time: when it is back on the original path [s]
+        (inf for a replan).
     """
 
     reference: Reference
     inflation: float
-    latency: float
-    validity_checks: int
+    work: Work
     rejoin_time: float
 
 
 class AroundFailed(Exception):
-    """No way around was found (the reason is the message)."""
+    """No way around was found (the reason is the message; ``work`` what the attempt did)."""
+
+    def __init__(self, reason: str, work: Work | None = None) -> None:
+        super().__init__(reason)
+        self.work = work or Work(0, 0)
+
+
+class PlanningGuardExceeded(Exception):
+    """An online attempt ran into its wall-clock guard: the run cannot go on reproducibly."""
 
 
 def warm_up() -> None:
@@ -122,15 +170,15 @@ def plan_around(
         AroundFailed: no collision-free path or no time parameterisation.
     """
     options = options or OnlinePlanning()
-    began = time.perf_counter()
     if inflation < MIN_INFLATION:
         raise AroundFailed(f"the robot stopped {inflation * 1000:.0f} mm from the human")
     world = _world(robot, static, capsules, inflation)
     if world.in_collision(goal):
-        raise AroundFailed("the goal is inside the inflated human")
+        raise AroundFailed("the goal is inside the inflated human", Work(1, 0))
     planner = PlannerOptions(
         planner=options.planner,
-        time_limit=options.time_limit,
+        budget=options.budget,
+        guard=options.guard,
         seed=seed,
         shortcut_tries=options.shortcut_tries,
     )
@@ -139,25 +187,26 @@ def plan_around(
             padded_check(world, start, goal), start, goal, robot.lower, robot.upper, planner
         )
     except NoPathFound as exc:
-        raise AroundFailed(str(exc)) from None
+        raise AroundFailed(str(exc), Work(exc.validity_checks + 3, 0)) from None
+    except PlannerGuardExceeded as exc:
+        raise PlanningGuardExceeded(str(exc)) from None
+    checks = result.validity_checks + 3  # the goal and the two endpoint margin tests
     path = result.path
     if tail is not None and len(tail) > 1:
         path = np.concatenate([path, densify(tail, 0.05)[1:]])
+    retime = RetimeOptions(step=step, gridpoints_per_rad=options.gridpoints_per_rad)
+    dense = densify(path, 0.05)
+    gridpoints = retime_gridpoints(dense, retime)
     try:
-        sampled = retime_path(
-            densify(path, 0.05),
-            velocity_limits,
-            acceleration_limits,
-            RetimeOptions(step=step, gridpoints_per_rad=options.gridpoints_per_rad),
-        )
+        sampled = retime_path(dense, velocity_limits, acceleration_limits, retime)
     except RetimeFailed as exc:
-        raise AroundFailed(str(exc)) from None
+        raise AroundFailed(str(exc), Work(checks, gridpoints)) from None
     reference = Reference(sampled.t, sampled.q, sampled.qd, sampled.qdd)
     rejoin = math.inf
     if tail is not None and len(tail) > 1:
         k = int(np.argmin(np.linalg.norm(sampled.q - goal, axis=1)))
         rejoin = float(sampled.t[k])
-    return Detour(reference, inflation, time.perf_counter() - began, result.validity_checks, rejoin)
+    return Detour(reference, inflation, Work(checks, gridpoints), rejoin)
 
 
 def first_clear_index(
@@ -168,19 +217,22 @@ def first_clear_index(
     path: FloatArray,
     start_index: int,
     stride: int = 5,
-) -> int | None:
+) -> tuple[int | None, int]:
     """Index of the first configuration of ``path`` after its blocked part that is clear.
 
     Scans from ``start_index``: first past the configurations inside the inflated human, then
     to the first one outside it. ``None`` when the path stays blocked to its end.
+
+    Returns:
+        (the index or ``None``, the configurations checked [-]).
     """
     world = _world(robot, static, capsules, inflation)
     indices = [*range(start_index, len(path), stride), len(path) - 1]
     blocked = False
-    for k in indices:
+    for n, k in enumerate(indices, start=1):
         inside = world.in_collision(path[k])
         if inside:
             blocked = True
         elif blocked:
-            return int(k)
-    return None if blocked else start_index
+            return int(k), n
+    return (None if blocked else start_index), len(indices)

@@ -3,18 +3,22 @@
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.controllers import CONTROLLERS
 from paci_cli.controllers.base import Controller, Situation
 from paci_cli.plan.model import BehaviorRef, SegmentRef
+from paci_cli.run.detours import Attempt, Problem
 from paci_cli.run.follower import Command, Follower, Reference
 from paci_cli.run.replanning import (
     AroundFailed,
-    Detour,
+    OnlinePlanning,
+    Work,
     effective_inflation,
     first_clear_index,
     plan_around,
@@ -37,15 +41,6 @@ FAILURE_PENALTY = 1.0
 so that the next cheapest way (e.g. replan after reconnect failed) gets its turn."""
 
 
-class Distances(NamedTuple):
-    """A segment's distances [m]: reaction t, inflation R, emergency, alert."""
-
-    reaction: float
-    inflation: float
-    emergency: float
-    alert: float
-
-
 @dataclass
 class SegmentStats:
     """What the summary reports of one segment."""
@@ -60,6 +55,8 @@ class SegmentStats:
     replans: int = 0
     reconnects: int = 0
     failed_plans: int = 0
+    planning_time: float = 0.0
+    """Simulated time spent planning online [s]."""
 
 
 _REFERENCES: dict[int, tuple[object, Reference]] = {}
@@ -82,12 +79,6 @@ def reference_of(segment: SegmentRef) -> Reference:
     return reference
 
 
-def cost(terms: Any, distance: float, delay: float) -> float:
-    """Paper Eq. 1: C_base + C_dist / distance + C_delay · delay."""
-    dist = 0.0 if math.isinf(distance) else terms.dist / max(distance, MIN_DISTANCE)
-    return float(terms.base + dist + terms.delay * delay)
-
-
 class SegmentRun:
     """Executes one plan segment (the tick loop calls :meth:`step` every cycle)."""
 
@@ -97,19 +88,15 @@ class SegmentRun:
         segment: SegmentRef,
         behavior: BehaviorRef,
         start_time: float,
+        previous: Command | None = None,
     ) -> None:
         self.run = run
         self.segment = segment
         self.behavior = behavior
         self.start_time = start_time
-        self.distances = Distances(
-            behavior.reaction_distance,
-            behavior.inflation_radius,
-            behavior.emergency_distance,
-            behavior.alert_distance,
-        )
+        self.distances: SafetyDistances = behavior.distances
         self.original = reference_of(segment)
-        self.follower = Follower(self.original, run.acceleration_limits)
+        self.follower = Follower(self.original, run.acceleration_limits, previous)
         self.velocity_limits = run.velocity_limits * segment.velocity_scale
         self.acceleration_limits = run.acceleration_limits * segment.acceleration_scale
         self.controllers: dict[str, Controller] = {
@@ -117,10 +104,7 @@ class SegmentRun:
         }
         self.stats = SegmentStats()
         self.costs: dict[str, float] = {}
-        self._terms = [
-            (name, behavior.costs[name].base, behavior.costs[name].dist, behavior.costs[name].delay)
-            for name in behavior.controllers
-        ]
+        self._table = [(name, behavior.costs[name]) for name in behavior.controllers]
         self.failures: dict[str, int] = {}
         self.obstacle_stopped = False
         self.on_original = True
@@ -146,32 +130,53 @@ class SegmentRun:
         self.run.backend.alert(on, f"segment {self.segment.id}: keep clear")
         self.emit("alert", t, on=on, distance=None if math.isinf(distance) else round(distance, 4))
 
-    def plan_around(self, situation: Situation, reconnect: bool) -> Detour | None:
-        """Plan a detour from the current stop (see :mod:`paci_cli.run.replanning`)."""
+    @property
+    def noise_allowance(self) -> float:
+        """How much closer than a detour's inflation the sensed human may seem [m]."""
+        return self.run.noise_allowance
+
+    @property
+    def online_planning(self) -> OnlinePlanning:
+        """The online planner's settings."""
+        return self.run.online_planning
+
+    def problem(self) -> Problem:
+        """The robot's stop and the human as sensed now."""
+        return Problem(self.follower.last.q.copy(), self.run.reading.capsules)
+
+    def attempt(self, t: float, distance: float, reconnect: bool, trigger: str) -> Attempt:
+        """Plan a detour from the current stop (see :mod:`paci_cli.run.replanning`).
+
+        The detour is computed now; its simulated latency (from the work done) is when the
+        controller may start following it.
+        """
         run = self.run
-        reading = run.reading
-        start = self.follower.last.q
-        clearance = situation.distance
-        inflation = effective_inflation(self.distances.inflation, clearance)
+        problem = self.problem()
+        start = problem.start
+        inflation = effective_inflation(self.distances.inflation, distance)
         self.plans += 1
         seed = run.plan_seed(self.segment.index, self.plans)
         kind = "reconnect" if reconnect else "replan"
         goal = self.original.q[-1]
         tail = None
+        began = time.perf_counter()  # diagnostics only: never part of a result
+        detour = None
+        reason = ""
+        scan = 0
         try:
             if reconnect:
                 path = self.original.q
                 here = self._original_index(start)
-                k = first_clear_index(
-                    run.robot, run.static, reading.capsules, inflation, path, here
+                k, scan = first_clear_index(
+                    run.robot, run.static, problem.capsules, inflation, path, here
                 )
                 if k is None:
-                    raise AroundFailed("the rest of the original path stays blocked")
+                    raise AroundFailed("the rest of the original path stays blocked", Work(scan, 0))
                 goal, tail = path[k], path[k:]
             detour = plan_around(
                 run.robot,
                 run.static,
-                reading.capsules,
+                problem.capsules,
                 inflation,
                 start,
                 goal,
@@ -182,33 +187,49 @@ class SegmentRun:
                 run.step,
                 run.online_planning,
             )
+            work = Work(detour.work.checks + scan, detour.work.gridpoints)
         except AroundFailed as exc:
-            run.planned_cycles.append(run.cycle)
-            self.stats.failed_plans += 1
-            self.failures[kind] = self.failures.get(kind, 0) + 1
-            self.emit(kind, situation.t, ok=False, reason=str(exc))
-            return None
-        run.plan_latencies.append((kind, detour.latency))
+            reason = str(exc)
+            work = Work(exc.work.checks + scan, exc.work.gridpoints)
+        run.diagnostics.planning.append((kind, detour is not None, time.perf_counter() - began))
         run.planned_cycles.append(run.cycle)
+        latency = run.planning_latency(work)
+        return Attempt(kind, trigger, t, detour, reason, work, latency, problem)
+
+    def adopt(self, attempt: Attempt, t: float) -> None:
+        """Record a finished attempt; follow its detour from now when it found one."""
+        run = self.run
+        self.stats.planning_time += attempt.latency
+        fields: dict[str, Any] = {
+            "ok": attempt.detour is not None,
+            "trigger": attempt.trigger,
+            "started": round(attempt.started, 4),
+            "latency": round(attempt.latency, 4),
+            "validity_checks": attempt.work.checks,
+            "gridpoints": attempt.work.gridpoints,
+        }
+        detour = attempt.detour
+        if detour is None:
+            self.stats.failed_plans += 1
+            self.failures[attempt.kind] = self.failures.get(attempt.kind, 0) + 1
+            self.emit(attempt.kind, t, **fields, reason=attempt.reason)
+            return
         run.detours.append(
-            (self.segment.id, reading.capsules, detour.inflation, detour.reference.q)
+            (self.segment.id, attempt.problem.capsules, detour.inflation, detour.reference.q)
         )
-        if reconnect:
+        if attempt.kind == "reconnect":
             self.stats.reconnects += 1
         else:
             self.stats.replans += 1
         self.emit(
-            kind,
-            situation.t,
-            ok=True,
-            latency_ms=round(detour.latency * 1000, 3),
+            attempt.kind,
+            t,
+            **fields,
             inflation=round(detour.inflation, 4),
             duration=round(detour.reference.duration, 3),
-            validity_checks=detour.validity_checks,
         )
-        self.follower = Follower(detour.reference, run.acceleration_limits)
+        self.follower = Follower(detour.reference, run.acceleration_limits, self.follower.last)
         self.on_original = False
-        return detour
 
     def _original_index(self, q: Any) -> int:
         """Where on the original path the robot is (nearest sample once it left the path)."""
@@ -221,8 +242,8 @@ class SegmentRun:
         inverse = 0.0 if math.isinf(distance) else 1.0 / max(distance, MIN_DISTANCE)
         failures = self.failures
         self.costs = {
-            name: base + FAILURE_PENALTY * failures.get(name, 0) + dist * inverse + slope * delay
-            for name, base, dist, slope in self._terms
+            name: cost.evaluate(inverse, delay) + FAILURE_PENALTY * failures.get(name, 0)
+            for name, cost in self._table
         }
         return self.costs
 

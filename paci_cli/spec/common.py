@@ -41,6 +41,8 @@ def _to_radians(value: Any, info: ValidationInfo) -> Any:
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 PositiveFloat = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+PlanningBudget = Annotated[int, Field(ge=1, le=10_000_000)]
+"""A planner's budget in validity checks [-]."""
 Scale = Annotated[float, Field(gt=0.0, le=1.0, allow_inf_nan=False)]
 """A scaling factor in (0, 1]."""
 

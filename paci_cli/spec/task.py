@@ -12,6 +12,7 @@ from paci_cli.spec.common import (
     FiniteFloat,
     Identifier,
     JointVector,
+    PlanningBudget,
     PositiveFloat,
     Scale,
     StrictModel,
@@ -89,8 +90,12 @@ class Defaults(StrictModel):
     alert_distance: PositiveFloat = 0.30
     """[m]: the alert controller sounds within this separation."""
     planner: PlannerName = "RRTConnect"
-    planning_time: PositiveFloat = 1.0
-    """Planning budget per segment [s]."""
+    planning_budget: PlanningBudget = 20_000
+    """Validity checks a planner may spend on one motion [-]: planners stop on work, so the
+    same task and seed give the same plan on any machine."""
+    planning_time: PositiveFloat = 60.0
+    """Wall-clock guard of one planner call [s]: a planner still running then fails the
+    compile with an error (it never shortens a search silently)."""
     connection_tolerance: PositiveFloat = 1e-3
     """[rad]: segments whose ends differ by more than this get a connection segment."""
     if TYPE_CHECKING:

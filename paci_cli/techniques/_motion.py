@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from paci_cli.spec.common import PositiveFloat, Scale
+from paci_cli.spec.common import PlanningBudget, PositiveFloat, Scale
 from paci_cli.spec.planners import PlannerName
 from paci_cli.spec.targets import AnyTarget, StartTarget
 from paci_cli.techniques.base import TechniqueSpec
@@ -26,4 +26,7 @@ class PlannedMotionSpec(MotionSpec):
     """A motion whose path an OMPL planner finds."""
 
     planner: PlannerName | None = None
+    planning_budget: PlanningBudget | None = None
+    """Validity checks the planner may spend [-] (else the task default)."""
     planning_time: PositiveFloat | None = None
+    """Wall-clock guard [s] (else the task default)."""

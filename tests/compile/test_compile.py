@@ -215,7 +215,7 @@ segments:
     plan: {technique: user_defined, goal: {joints: [-45, 55, 60, 0, 65, 0]}}
     behavior: limited_time_stop
   - id: hurried
-    plan: {technique: user_defined, goal: {joints: [45, 55, 60, 0, 65, 0]}, planner: RRT, planning_time: 0.0001}
+    plan: {technique: user_defined, goal: {joints: [45, 55, 60, 0, 65, 0]}, planner: RRT, planning_budget: 5}
     behavior: limited_time_stop
   - id: above-left
     plan: {technique: user_defined, goal: {location: L}}
@@ -233,7 +233,7 @@ def test_every_failing_segment_is_reported_at_its_position(tmp_path):
     diagnostics = err.value.diagnostics
     assert [(d.code, d.line) for d in diagnostics] == [("no-path", 16), ("line-collision", 22)]
     assert (
-        "segment 'hurried': RRT found no collision-free path in 0.0001 s" in diagnostics[0].message
+        "segment 'hurried': RRT found no collision-free path within its budget of 5 validity checks" in diagnostics[0].message
     )
     assert "post" in diagnostics[1].message
 

@@ -7,7 +7,7 @@ scene:
   obstacles:
     - {name: table, kind: box, size: [1.2, 1.0, 0.04], pose: {xyz: [0.25, 0, -0.02]}}
     - {name: post, kind: cylinder, radius: 0.04, length: 0.5, pose: {xyz: [0.40, 0.0, 0.25]}}
-defaults: {planner: RRTConnect, planning_time: 1.0}
+defaults: {planner: RRTConnect, planning_budget: 20000}
 segments:
   - id: to-left
     plan: {technique: user_defined, goal: {joints: [-45, 55, 60, 0, 65, 0]}}
@@ -16,5 +16,5 @@ segments:
     plan: {technique: user_defined, goal: {joints: [45, 55, 60, 0, 65, 0]}}
     behavior: limited_time_stop
   - id: back
-    plan: {technique: user_defined, goal: {joints: [-45, 55, 60, 0, 65, 0]}, planner: BITstar, planning_time: 0.3}
+    plan: {technique: user_defined, goal: {joints: [-45, 55, 60, 0, 65, 0]}, planner: BITstar, planning_budget: 5000}
     behavior: limited_time_stop

@@ -11,7 +11,7 @@ scene:
     - {name: arm, kind: capsule, radius: 0.05, length: 0.3, pose: {xyz: [0.9, 0, 0.3], quat: [0, 0.7071068, 0, 0.7071068]}}
   locations:
     P: {xyz: [0.38, 0.15, 0.05], rpy: [0, 180, 21.5]}
-defaults: {reaction_distance: 0.2, inflation_radius: 0.12, planner: BITstar, planning_time: 0.5}
+defaults: {reaction_distance: 0.2, inflation_radius: 0.12, planner: BITstar, planning_budget: 4000}
 segments:
   - id: by-joints
     plan: {technique: user_defined, goal: {joints: [10, 30, 60, 0, 60, 0]}, planner: PRM}
