@@ -233,7 +233,8 @@ def test_every_failing_segment_is_reported_at_its_position(tmp_path):
     diagnostics = err.value.diagnostics
     assert [(d.code, d.line) for d in diagnostics] == [("no-path", 16), ("line-collision", 22)]
     assert (
-        "segment 'hurried': RRT found no collision-free path within its budget of 5 validity checks" in diagnostics[0].message
+        "segment 'hurried': RRT found no collision-free path within its budget of 5 validity checks"
+        in diagnostics[0].message
     )
     assert "post" in diagnostics[1].message
 
