@@ -25,6 +25,18 @@ def trace(
     approach: Annotated[
         float, typer.Option(help="Reach-in and withdraw time [s].", min=0.01)
     ] = 0.5,
+    speed: Annotated[
+        float | None,
+        typer.Option(
+            help="Approach the path in a straight line at this speed [m/s] (ISO/TS 15066 "
+            "hand: 1.6); without it the forearm blends in over --approach.",
+            min=0.001,
+        ),
+    ] = None,
+    distance: Annotated[
+        float,
+        typer.Option(help="With --speed: the approach starts this far from the path [m].", min=0),
+    ] = 0.4,
     confirm_after: Annotated[
         float, typer.Option(help="Operator confirms this long after a wait starts [s].", min=0)
     ] = 2.0,
@@ -34,15 +46,33 @@ def trace(
     ] = 0.0,
     seed: Annotated[int, typer.Option(help="Seed of the jitter.")] = 0,
 ) -> None:
-    """Write a trace: static torso, a forearm (optionally across a segment), confirms."""
+    """Write a trace: static torso, a forearm (optionally across a segment), confirms.
+
+    With --speed the forearm approaches the path in a straight line from --distance at that
+    speed, arriving --start s after the segment's nominal start (docs/trace-format.md).
+    """
     from paci_cli.api import synthesize_trace
+    from paci_cli.errors import Diagnostic, UserError
     from paci_cli.human.synth import Obstruction
 
-    obstruction = (
-        Obstruction(segment, at=at, start=start, duration=duration, approach=approach)
-        if segment is not None
-        else None
-    )
+    obstruction = None
+    if segment is not None:
+        try:
+            obstruction = Obstruction(
+                segment,
+                at=at,
+                start=start,
+                duration=duration,
+                approach=approach,
+                speed=speed,
+                distance=distance,
+            )
+        except ValueError as exc:
+            raise UserError(
+                str(exc), [Diagnostic("--segment", 0, 0, "run-option", str(exc))]
+            ) from None
+    elif speed is not None:
+        raise typer.BadParameter("--speed needs --segment (the segment to approach)")
     rows = synthesize_trace(
         plan, out, obstruction, confirm_after=confirm_after, rate=rate, jitter=jitter, seed=seed
     )

@@ -20,7 +20,7 @@ from paci_cli.errors import Diagnostic, UserError
 from paci_cli.human.sensor import SensorOptions
 from paci_cli.human.synth import Obstruction
 from paci_cli.plan.model import CostRef, Plan
-from paci_cli.sweep.grid import behavior_distances, cost_overrides, distances_of
+from paci_cli.sweep.grid import cost_overrides, distances_of
 
 if TYPE_CHECKING:
     from paci_cli.human.trace import HumanTrace
@@ -43,6 +43,8 @@ OUTCOME_COLUMNS = (
     "replans",
     "reconnects",
     "failed_plans",
+    "planning_time",
+    "validity_checks",
     "detour_time",
 )
 """What a row reports of its execution, after point, repeat, seed and the parameters."""
@@ -132,7 +134,7 @@ def at_point(plan: Plan, values: dict[str, float], grid: Any = None) -> Plan:
     out = []
     for segment in plan.segments:
         b = segment.behavior
-        d = distances_of(values, behavior_distances(b), grid)
+        d = distances_of(values, b.distances, grid)
         table = dict(b.costs)
         for controller, terms in costs.items():
             if controller not in table:
@@ -244,5 +246,7 @@ def outcome(status: str, summary: dict[str, Any], events: list[dict[str, Any]]) 
         "replans": sum(s["replans"] for s in segments),
         "reconnects": sum(s["reconnects"] for s in segments),
         "failed_plans": sum(s["failed_plans"] for s in segments),
+        "planning_time": round(sum(float(e.get("latency", 0.0)) for e in attempts), 4),
+        "validity_checks": sum(int(e.get("validity_checks", 0)) for e in attempts),
         "detour_time": round(detour, 4),
     }

@@ -15,13 +15,10 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.errors import Diagnostic, UserError
-
-if TYPE_CHECKING:
-    from paci_cli.plan.model import BehaviorRef
 
 DISTANCE_NAMES = ("d", "R", "t", "emergency_distance", "alert_distance")
 COST_TERMS = ("base", "dist", "delay")
@@ -208,16 +205,6 @@ class Grid:
             dict(zip(self.names, values, strict=True))
             for values in itertools.product(*(a.values for a in self.axes))
         ]
-
-
-def behavior_distances(behavior: BehaviorRef) -> SafetyDistances:
-    """A plan behaviour's distances as one value [m]."""
-    return SafetyDistances(
-        behavior.reaction_distance,
-        behavior.inflation_radius,
-        behavior.emergency_distance,
-        behavior.alert_distance,
-    )
 
 
 def distances_of(

@@ -249,6 +249,7 @@ def summarize(
                 "mean_first_stop_separation": mean_of("first_stop_separation"),
                 "mean_stopped_time": mean_of("stopped_time"),
                 "mean_attempts": mean_of("attempts"),
+                "mean_planning_time": mean_of("planning_time"),
                 "mean_detour_time": mean_of("detour_time"),
                 **{k: v for k, v in extra.get(point, {}).items() if k != "t"},
             }

@@ -20,7 +20,7 @@ from paci_cli.human.synth import Obstruction
 from paci_cli.sweep import manifest
 from paci_cli.sweep.execution import OUTCOME_COLUMNS, Job, Scenario, at_point, job_seed
 from paci_cli.sweep.executors import Executor, InProcess
-from paci_cli.sweep.grid import Grid, behavior_distances, distances_of
+from paci_cli.sweep.grid import Grid, distances_of
 from paci_cli.sweep.results import Expected, ResultsFile, summarize, write_summary
 from paci_cli.sweep.separation import (
     SeparationDistance,
@@ -133,7 +133,7 @@ def run_study(
         raise _refuse("--human", "give --human or --obstruct, not both")
     speed, stop_time = robot_motion(part, robot)
     sp = protective_distance(options.separation, speed, stop_time, options.sensor, options.rate)
-    base = behavior_distances(part.segments[0].behavior)
+    base = part.segments[0].behavior.distances
     extra = {
         index: {
             "t": round(distances_of(values, base, grid).reaction, 6),

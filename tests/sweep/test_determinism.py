@@ -9,8 +9,6 @@ from __future__ import annotations
 import subprocess
 import sys
 
-import pytest
-
 from paci_cli.api import run_sweep
 from paci_cli.human.synth import Obstruction
 from paci_cli.sweep.executors import DaskCluster, InProcess, ProcessPool
@@ -44,10 +42,6 @@ class CpuBurners:
             process.wait(timeout=30)
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="online replanning stops on the wall clock until the lead's 'Work budgets' commit",
-)
 def test_the_same_sweep_gives_the_same_bytes_on_any_executor_and_load(tmp_path):
     from tests.run.helpers import example_plan_file
 

@@ -50,6 +50,7 @@ def _row(point, repeat, status, time, stops=0):
         "first_stop_separation": "0.1" if stops else "nan",
         "stopped_time": "1.5" if stops else "0.0",
         "attempts": "2",
+        "planning_time": "0.2",
         "detour_time": "3.0",
     }
 
@@ -101,8 +102,15 @@ SUMMARY = {
 EVENTS = [
     {"time": 0.0, "type": "segment_start"},
     {"time": 1.2, "type": "stop", "distance": 0.081},
-    {"time": 3.0, "type": "reconnect", "ok": False, "reason": "blocked"},
-    {"time": 3.5, "type": "replan", "ok": True, "duration": 4.25},
+    {"time": 3.0, "type": "reconnect", "ok": False, "latency": 0.1, "validity_checks": 40},
+    {
+        "time": 3.5,
+        "type": "replan",
+        "ok": True,
+        "duration": 4.25,
+        "latency": 0.25,
+        "validity_checks": 900,
+    },
     {"time": 5.0, "type": "stop", "distance": 0.05},
 ]
 
@@ -112,6 +120,7 @@ def test_a_row_reports_the_mechanism_from_the_run_summary_and_events():
     assert row["first_stop_time"] == 1.2 and row["first_stop_separation"] == 0.081
     assert (row["attempts"], row["replans"], row["failed_plans"]) == (2, 1, 1)
     assert row["detour_time"] == 4.25 and row["stopped_time"] == 3.25
+    assert (row["planning_time"], row["validity_checks"]) == (0.35, 940)
     assert (row["stops"], row["switches"], row["execution_time"]) == (2, 1, 7.5)
 
 

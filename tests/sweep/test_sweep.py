@@ -301,7 +301,4 @@ def test_an_interrupted_sweep_resumes_to_the_same_table(plan_file, reference, tm
     )
     assert done.returncode == 0, done.stderr
     out, _ = reference
-    keys = ("point", "repeat", "seed", "d", "R")
-    assert [[r[k] for k in keys] for r in _table(results)] == [
-        [r[k] for k in keys] for r in _table(out / "results.csv")
-    ]
+    assert results.read_bytes() == (out / "results.csv").read_bytes()
