@@ -57,7 +57,7 @@ def run(
     from paci_cli.backends import BACKENDS
     from paci_cli.cli.render import print_run_table
     from paci_cli.errors import Diagnostic, UserError
-    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.human.sensor import sensor_options
     from paci_cli.run.loop import RunOptions
 
     if backend not in BACKENDS:
@@ -81,13 +81,7 @@ def run(
         wait_for_enter=enter if interactive else None,
         confirm_after=confirm_after,
     )
-    sensor = SensorOptions(
-        rate=sensor_rate,
-        noise=sensor_noise,
-        latency=sensor_latency,
-        stale_after=stale_after,
-        seed=seed,
-    )
+    sensor = sensor_options(sensor_rate, sensor_noise, sensor_latency, stale_after, seed)
     from rich.console import Console
 
     console = Console(stderr=True)

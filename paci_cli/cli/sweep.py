@@ -115,14 +115,16 @@ def sweep(
     )
 
     from paci_cli.api import run_sweep
-    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.errors import Diagnostic, UserError
+    from paci_cli.human.sensor import sensor_options
     from paci_cli.sweep.executors import DaskCluster, Executor, InProcess, ProcessPool
     from paci_cli.sweep.separation import SeparationParameters
     from paci_cli.sweep.study import SweepOptions
 
     executor: Executor
     if scheduler is not None and dask_local is not None:
-        raise typer.BadParameter("give --scheduler or --dask-local, not both")
+        message = "give --scheduler or --dask-local, not both"
+        raise UserError(message, [Diagnostic("--dask-local", 0, 0, "run-option", message)])
     if scheduler is not None or dask_local is not None:
         executor = DaskCluster(scheduler, dask_local)
     else:
@@ -135,13 +137,7 @@ def sweep(
         seed=seed,
         human=human,
         obstruction=_obstruction(obstruct, segment[0]) if obstruct is not None else None,
-        sensor=SensorOptions(
-            rate=sensor_rate,
-            noise=sensor_noise,
-            latency=sensor_latency,
-            stale_after=stale_after,
-            seed=seed,
-        ),
+        sensor=sensor_options(sensor_rate, sensor_noise, sensor_latency, stale_after, seed),
         rate=rate,
         confirm_after=confirm_after,
         separation=SeparationParameters(human_speed=human_speed, intrusion=intrusion),

@@ -72,7 +72,8 @@ def trace(
                 str(exc), [Diagnostic("--segment", 0, 0, "run-option", str(exc))]
             ) from None
     elif speed is not None:
-        raise typer.BadParameter("--speed needs --segment (the segment to approach)")
+        message = "--speed needs --segment (the segment whose path the forearm approaches)"
+        raise UserError(message, [Diagnostic("--speed", 0, 0, "run-option", message)])
     rows = synthesize_trace(
         plan, out, obstruction, confirm_after=confirm_after, rate=rate, jitter=jitter, seed=seed
     )

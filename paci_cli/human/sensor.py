@@ -88,6 +88,45 @@ class SensorOptions:
         }
 
 
+OPTION_NAMES = {
+    "rate": "--sensor-rate",
+    "noise": "--sensor-noise",
+    "latency": "--sensor-latency",
+    "stale_after": "--stale-after",
+}
+"""The command-line option of each setting (``paci run`` and ``paci sweep`` share them)."""
+
+
+def sensor_options(
+    rate: float, noise: float, latency: float, stale_after: float | None, seed: int
+) -> SensorOptions:
+    """The sensor settings of the command line; a bad value is a located error.
+
+    Args:
+        rate: ``--sensor-rate`` [Hz].
+        noise: ``--sensor-noise`` [m].
+        latency: ``--sensor-latency`` [s].
+        stale_after: ``--stale-after`` [s], or None.
+        seed: ``--seed``.
+
+    Raises:
+        UserError: a value :class:`SensorOptions` refuses (one diagnostic per option).
+    """
+    from paci_cli.errors import Diagnostic, UserError
+
+    try:
+        return SensorOptions(rate, noise, latency, stale_after, seed)
+    except ValueError as exc:
+        problems = [p.strip() for p in str(exc).split(":", 1)[1].split(";")]
+        raise UserError(
+            str(exc),
+            [
+                Diagnostic(OPTION_NAMES[p.split()[0]], 0, 0, "run-option", f"sensor {p}")
+                for p in problems
+            ],
+        ) from None
+
+
 class EmulatedSensor:
     """Samples a :class:`HumanTrace` at ``rate``; each part keeps its last row until the next."""
 

@@ -31,7 +31,7 @@ def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Pat
     by_d: dict[float, list[dict[str, Any]]] = {}
     for row in summary:
         by_d.setdefault(round(_value(row, "d"), 6), []).append(row)
-    empty: list[float] = []
+    empty: list[tuple[float, Any, str]] = []
     for d, rows in sorted(by_d.items()):
         rows = sorted(rows, key=lambda r: _value(r, "R"))
         xs = [_value(r, "R") if "R" in r else float(r["point"]) for r in rows]
@@ -42,7 +42,7 @@ def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Pat
         for x, y, r in zip(xs, ys, rows, strict=True):
             counts = f"{r['completed']}/{r['failsafe']}/{r['other']}"
             if math.isnan(y):
-                empty.append(x)
+                empty.append((x, colour, counts))
                 continue
             few = str(r.get("few", "False")) == "True"
             low, high = _value(r, "ci95_low"), _value(r, "ci95_high")
@@ -56,7 +56,10 @@ def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Pat
             )
     if empty:
         bottom = ax.get_ylim()[0]
-        ax.plot(empty, [bottom] * len(empty), "x", color="black", label="no completed execution")
+        for k, (x, colour, counts) in enumerate(empty):
+            name = "no completed execution" if k == 0 else "_nolegend_"
+            ax.plot([x], [bottom], "x", color=colour, label=name)
+            ax.annotate(counts, (x, bottom), textcoords="offset points", xytext=(3, 3), fontsize=5)
     ax.set_xlabel("inflation radius R [m]")
     ax.set_ylabel("mean execution time of completed executions [s]")
     ax.set_title(

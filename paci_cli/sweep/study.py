@@ -114,6 +114,8 @@ def run_study(
 
     if options.repeats < 1:
         raise _refuse("--repeats", "--repeats must be >= 1")
+    if out.exists() and not out.is_dir():
+        raise _refuse("--out", f"--out {out}: this is a file, not a folder")
     grid = Grid.parse(list(options.grid))
     total_runs = grid.size * options.repeats
     if total_runs > MAX_EXECUTIONS:

@@ -88,3 +88,26 @@ def test_without_a_speed_the_forearm_blends_in_as_before():
 def test_bad_obstructions_are_refused_when_built(fields, message):
     with pytest.raises(ValueError, match=message):
         Obstruction(SEGMENT, **fields)
+
+
+def test_paci_trace_writes_an_approach_and_refuses_a_speed_without_a_segment(tmp_path):
+    from typer.testing import CliRunner
+
+    from paci_cli.cli.app import app
+    from paci_cli.human.trace import load_trace
+    from tests.run.helpers import example_plan_file
+
+    plan = str(example_plan_file())
+    out = tmp_path / "approach.csv"
+    runner = CliRunner()
+    args = ["trace", plan, "-o", str(out), "--segment", SEGMENT, "--start", "1"]
+    done = runner.invoke(app, [*args, "--speed", "0.2", "--distance", "0.3"])
+    assert done.exit_code == 0, done.output
+    plan_obj, robot = example_plan()
+    expected = synthesize(plan_obj, robot, Obstruction(SEGMENT, start=1.0, speed=0.2, distance=0.3))
+    assert len(load_trace(out).parts["forearm"].times) == len(
+        [r for r in expected if r[1] == "forearm"]
+    )
+    refused = runner.invoke(app, ["trace", plan, "-o", str(tmp_path / "x.csv"), "--speed", "1"])
+    assert refused.exit_code == 1 and not (tmp_path / "x.csv").exists()
+    assert "--speed needs --segment" in refused.output

@@ -95,3 +95,45 @@ def test_d_and_r_give_t_and_the_alert_follows_t():
     assert d == SafetyDistances(pytest.approx(0.4), 0.1, 0.03, pytest.approx(0.4))
     assert d.clearance == pytest.approx(0.3)
     assert distances_of({"d": 0.05, "t": 0.2}, BASE).inflation == pytest.approx(0.15)
+
+
+@pytest.mark.parametrize(
+    ("text", "message", "col"),
+    [
+        ("at=0.5,speed=fast", "speed='fast' is not a number", 14),
+        ("at=0.5,sped=1", "unknown setting 'sped'", 8),
+        ("at=0.5,at=0.6", "at is given twice", 8),
+        ("at=2", "at=2 must be within 0..1", 1),
+        ("speed=0", "speed=0 m/s must be > 0", 1),
+    ],
+)
+def test_bad_obstruct_settings_are_located(text, message, col):
+    from paci_cli.cli.sweep import _obstruction
+
+    with pytest.raises(UserError) as err:
+        _obstruction(text, "transfer-A-C")
+    diagnostic = err.value.diagnostics[0]
+    assert message in diagnostic.message and (diagnostic.file, diagnostic.col) == (
+        "--obstruct",
+        col,
+    )
+
+
+def test_an_approach_is_an_obstruct_setting():
+    from paci_cli.cli.sweep import _obstruction
+
+    obstruction = _obstruction("at=0.7,start=1,duration=15,speed=0.2,distance=0.3", "s")
+    assert (obstruction.speed, obstruction.distance, obstruction.at) == (0.2, 0.3, 0.7)
+
+
+def test_bad_sensor_settings_name_their_options():
+    from paci_cli.human.sensor import sensor_options
+
+    with pytest.raises(UserError) as err:
+        sensor_options(float("nan"), -1.0, 0.0, 0.0, 0)
+    assert [d.file for d in err.value.diagnostics] == [
+        "--sensor-rate",
+        "--sensor-noise",
+        "--stale-after",
+    ]
+    assert "sensor noise -1.0 m must be >= 0" in err.value.diagnostics[1].message

@@ -302,3 +302,24 @@ def test_an_interrupted_sweep_resumes_to_the_same_table(plan_file, reference, tm
     assert done.returncode == 0, done.stderr
     out, _ = reference
     assert results.read_bytes() == (out / "results.csv").read_bytes()
+
+
+def test_an_out_path_that_is_a_file_is_refused(plan_file, tmp_path):
+    target = tmp_path / "results"
+    target.write_text("not a folder")
+    with pytest.raises(UserError, match="is a file, not a folder"):
+        run_sweep(plan_file, target, options(repeats=1))
+    assert target.read_text() == "not a folder"
+
+
+def test_the_sweep_package_never_imports_the_api():
+    import ast
+    import pathlib
+
+    import paci_cli.sweep
+
+    folder = pathlib.Path(paci_cli.sweep.__file__).parent
+    for module in folder.glob("*.py"):
+        tree = ast.parse(module.read_text())
+        imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+        assert "paci_cli.api" not in imported, module.name
