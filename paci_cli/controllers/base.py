@@ -72,6 +72,8 @@ class Controller:
     kind: ClassVar[str] = ""
     moves: ClassVar[bool] = True
     """False for controllers that keep the robot still (allowed contact, fail-safe)."""
+    costed: ClassVar[bool] = True
+    """False for controllers outside the cost tables (fail-safe overrides them all)."""
     telemetry: ClassVar[tuple[str, ...]] = ()
     """Names of the per-cycle values :meth:`values` returns, recorded in telemetry.csv."""
 

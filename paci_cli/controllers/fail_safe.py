@@ -12,6 +12,7 @@ class FailSafe(Controller):
 
     kind: ClassVar[str] = "fail_safe"
     moves: ClassVar[bool] = False
+    costed: ClassVar[bool] = False
 
     def update(self, situation: Situation) -> float:
         """Always stop."""

@@ -16,7 +16,6 @@ from typing import Any
 import numpy as np
 
 from paci_cli.errors import Diagnostic, UserError
-from paci_cli.run.recorder import COST_COLUMNS
 
 
 @dataclass
@@ -113,7 +112,8 @@ def controller_costs(run: RunData, segment: str, out: Path) -> Path:
     rows = [i for i, s in enumerate(run.telemetry.get("segment", [])) if s == segment]
     if rows:
         start = t[rows[0]]
-        for name in COST_COLUMNS:
+        names = [c.removeprefix("cost_") for c in run.telemetry if c.startswith("cost_")]
+        for name in names:
             values = _floats([run.telemetry[f"cost_{name}"][i] for i in rows])
             if all(math.isnan(v) for v in values):
                 continue

@@ -69,7 +69,7 @@ class Follower:
         self._n = len(reference.t)
         self._index: int | None = 0
         """Sample index of τ while τ is on a sample, else None."""
-        self._q, self._qd = reference.q, reference.qd
+        self._q = reference.q
         if initial is None:
             start = reference.q[0].copy()
             initial = Command(start, np.zeros_like(start), np.zeros_like(start))
@@ -91,8 +91,14 @@ class Follower:
         return 1.0 if duration <= 0 else min(1.0, self.tau / duration)
 
     def position(self, tau: float) -> FloatArray:
-        """The reference's position at time ``tau`` [rad] (cubic Hermite between samples)."""
-        q_, qd_ = self._q, self._qd
+        """The reference's position at time ``tau`` [rad], linear between samples.
+
+        Linear interpolation keeps the bound of the samples' own finite differences: sampled at
+        any constant offset from the plan's grid, the second differences are convex
+        combinations of the plan's, so a stop that resumes off the grid keeps the limits as
+        the plan does (a cubic would overshoot them between samples).
+        """
+        q_ = self._q
         if self._n == 1 or tau <= 0:
             return q_[0]  # type: ignore[no-any-return]
         if tau >= self._duration:
@@ -103,15 +109,7 @@ class Follower:
             return q_[i]  # type: ignore[no-any-return]
         i = min(int(x), self._n - 2)
         s = x - i
-        h = self._step
-        s2 = s * s
-        s3 = s2 * s
-        return (  # type: ignore[no-any-return]
-            (2 * s3 - 3 * s2 + 1) * q_[i]
-            + (s3 - 2 * s2 + s) * h * qd_[i]
-            + (3 * s2 - 2 * s3) * q_[i + 1]
-            + (s3 - s2) * h * qd_[i + 1]
-        )
+        return q_[i] + s * (q_[i + 1] - q_[i])  # type: ignore[no-any-return]
 
     def _excess(self, advance: float, dt: float) -> tuple[float, FloatArray]:
         """(largest |Δv| / (a·dt) over the joints, the position) for an advance Δ [s]."""

@@ -16,7 +16,15 @@ from typing import Any, TextIO
 
 from paci_cli.io import atomic_write_text
 
-COST_COLUMNS = ("stop_and_go", "reconnect", "replan", "alert", "allowed_contact")
+
+def cost_columns() -> tuple[str, ...]:
+    """Controllers with a cost column in telemetry.csv: every registered one that has a cost.
+
+    A controller module that registers itself appears here with no other change.
+    """
+    from paci_cli.controllers import CONTROLLERS
+
+    return tuple(e.kind for e in CONTROLLERS if e.value.costed)
 
 
 def _json_value(value: Any) -> Any:
@@ -37,11 +45,12 @@ class RunRecorder:
         self.partial.mkdir()
         self.events: TextIO = (self.partial / "events.jsonl").open("w", encoding="utf-8")
         self.telemetry: TextIO = (self.partial / "telemetry.csv").open("w", encoding="utf-8")
+        self.cost_columns = cost_columns()
         columns = [
             "time",
             "segment",
             "controller",
-            *(f"cost_{c}" for c in COST_COLUMNS),
+            *(f"cost_{c}" for c in self.cost_columns),
             "separation",
             "progress",
             "rate",
@@ -64,9 +73,11 @@ class RunRecorder:
         key = (present, separation_known, joints)
         fmt = self._formats.get(key)
         if fmt is None:
-            costs = ",".join("%.6g" if c in present else "" for c in COST_COLUMNS)
+            costs = ",".join("%.6g" if c in present else "" for c in self.cost_columns)
             sep = "%.5f" if separation_known else ""
-            fmt = f"%.3f,%s,%s,{costs},{sep},%.4f,%.4f," + ",".join(["%.6f"] * joints) + "\n"
+            # joints to 1e-9 rad, so that the finite differences of the commanded positions
+            # (the accelerations a drive sees) are not swamped by rounding
+            fmt = f"%.3f,%s,%s,{costs},{sep},%.4f,%.4f," + ",".join(["%.9f"] * joints) + "\n"
             self._formats[key] = fmt
         return fmt
 
@@ -82,7 +93,7 @@ class RunRecorder:
         q: Any,
     ) -> None:
         """Append one telemetry row (formatted with a cached format string)."""
-        present = tuple(c for c in COST_COLUMNS if c in costs)
+        present = tuple(c for c in self.cost_columns if c in costs)
         known = not math.isinf(separation)
         fmt = self._format(present, known, len(q))
         values: list[Any] = [t, segment, controller, *(costs[c] for c in present)]

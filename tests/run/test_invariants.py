@@ -156,12 +156,9 @@ def test_same_inputs_and_seed_give_identical_outputs(tmp_path, s):
     s = {**s, "segment": "transfer-A-C", "duration": 12.0}
     one, b1 = _run(plan_a, robot_a, tmp_path, s)
     two, b2 = _run(plan_a, robot_a, tmp_path, s)
-    strip = lambda events: [{k: v for k, v in e.items() if k != "latency_ms"} for e in events]  # noqa: E731
-    assert strip(one.events) == strip(two.events)
+    assert one.events == two.events
     assert all(np.array_equal(x[0], y[0]) for x, y in zip(b1.log, b2.log, strict=True))
-    assert {k: v for k, v in one.summary.items() if k != "replan_latency_ms_max"} == {
-        k: v for k, v in two.summary.items() if k != "replan_latency_ms_max"
-    }
+    assert one.summary == two.summary
 
 
 def test_the_long_obstruction_is_gone_around_with_the_clearance_kept(tmp_path):
