@@ -11,6 +11,7 @@ from paci_cli.cli.boundary import boundary
 
 if TYPE_CHECKING:
     from paci_cli.human.synth import Obstruction
+    from paci_cli.run.replanning import OnlinePlanning
 
 OBSTRUCT_KEYS = ("at", "start", "duration", "approach", "speed", "distance")
 
@@ -55,6 +56,29 @@ def _obstruction(text: str, segment: str) -> Obstruction:
         raise refuse(str(exc), 1) from None
 
 
+def _planning(budget: int | None, latency: str) -> OnlinePlanning | None:
+    """The online planners' settings of ``--planning-budget`` and ``--planning-latency``."""
+    from paci_cli.errors import Diagnostic, UserError
+
+    if budget is None and latency == "model":
+        return None
+    from paci_cli.run.replanning import OnlinePlanning
+
+    seconds: float | None = None
+    if latency != "model":
+        try:
+            seconds = float(latency)
+            if not 0.0 <= seconds < float("inf"):
+                raise ValueError
+        except ValueError:
+            message = f"--planning-latency {latency!r}: expected 'model' or seconds >= 0"
+            raise UserError(
+                message, [Diagnostic("--planning-latency", 0, 0, "run-option", message)]
+            ) from None
+    default = OnlinePlanning()
+    return OnlinePlanning(budget=budget or default.budget, latency=seconds)
+
+
 @boundary
 def sweep(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
@@ -96,6 +120,17 @@ def sweep(
     confirm_after: Annotated[
         float, typer.Option(help="Emulated operator at waits [s].", min=0)
     ] = 2.0,
+    planning_budget: Annotated[
+        int | None,
+        typer.Option(help="Validity checks one online planning attempt may spend.", min=1),
+    ] = None,
+    planning_latency: Annotated[
+        str,
+        typer.Option(
+            help="Simulated time of an online planning attempt: 'model' (from the work "
+            "done) or SECONDS."
+        ),
+    ] = "model",
     human_speed: Annotated[
         float, typer.Option(help="S_p: human approach speed [m/s].", min=0)
     ] = 1.6,
@@ -121,6 +156,7 @@ def sweep(
     from paci_cli.sweep.separation import SeparationParameters
     from paci_cli.sweep.study import SweepOptions
 
+    planning = _planning(planning_budget, planning_latency)
     executor: Executor
     if scheduler is not None and dask_local is not None:
         message = "give --scheduler or --dask-local, not both"
@@ -141,6 +177,7 @@ def sweep(
         rate=rate,
         confirm_after=confirm_after,
         separation=SeparationParameters(human_speed=human_speed, intrusion=intrusion),
+        planning=planning,
         resume=resume,
     )
     console = Console(stderr=True)

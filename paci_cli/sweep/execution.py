@@ -9,6 +9,7 @@ traces are loaded once per worker process. Every execution gives a row, whatever
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import hashlib
 import math
@@ -25,6 +26,7 @@ from paci_cli.sweep.grid import cost_overrides, distances_of
 if TYPE_CHECKING:
     from paci_cli.human.trace import HumanTrace
     from paci_cli.kin.robot import RobotModel
+    from paci_cli.run.replanning import OnlinePlanning
 
 STATUSES = ("completed", "failsafe", "timeout", "stalled", "failed")
 """Every status a row can have."""
@@ -62,6 +64,7 @@ class Scenario:
         sensor: the emulated sensor (its seed is replaced by each execution's).
         rate: control rate [Hz].
         confirm_after: the emulated operator confirms a wait this long after it starts [s].
+        planning: the online planners' settings (budget, latency model); None: the defaults.
     """
 
     plan: str
@@ -71,6 +74,7 @@ class Scenario:
     sensor: SensorOptions = field(default_factory=SensorOptions)
     rate: float = 100.0
     confirm_after: float = 2.0
+    planning: OnlinePlanning | None = None
 
 
 @dataclass(frozen=True)
@@ -184,6 +188,8 @@ def execute(job: Job) -> dict[str, Any]:
     scenario = job.scenario
     base, robot, trace = prepare(scenario)
     options = RunOptions(rate=scenario.rate, seed=job.seed, confirm_after=scenario.confirm_after)
+    if scenario.planning is not None:
+        options = dataclasses.replace(options, online_planning=scenario.planning)
     head: dict[str, Any] = {
         "point": job.point,
         "repeat": job.repeat,

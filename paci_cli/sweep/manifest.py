@@ -2,9 +2,10 @@
 
 Everything a results row depends on is recorded: the plan (by the sha256 of its file), the
 segments, the grid, the repeats, the seed, the human (trace file by sha256, or the synthetic
-obstruction), the sensor, the control rate, the emulated operator, the columns and paci's
-version. ``--resume`` compares every field and reports each difference at its line of the
-manifest. The file is written atomically before any execution starts.
+obstruction), the sensor, the control rate, the emulated operator, the online planners'
+settings, the columns and paci's version. ``--resume`` compares every field and reports each
+difference at its line of the manifest. The file is written atomically before any execution
+starts.
 """
 
 from __future__ import annotations
@@ -62,8 +63,15 @@ def build(
         "sensor": scenario.sensor.settings(),
         "rate": scenario.rate,
         "confirm_after": scenario.confirm_after,
+        "planning": _planning(scenario),
         "columns": columns,
     }
+
+
+def _planning(scenario: Scenario) -> dict[str, Any]:
+    from paci_cli.run.replanning import OnlinePlanning
+
+    return dataclasses.asdict(scenario.planning or OnlinePlanning())
 
 
 def _text(data: dict[str, Any]) -> str:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from paci_cli.errors import Diagnostic, UserError
 from paci_cli.human.sensor import SensorOptions
@@ -29,6 +29,9 @@ from paci_cli.sweep.separation import (
     protective_distance,
     robot_motion,
 )
+
+if TYPE_CHECKING:
+    from paci_cli.run.replanning import OnlinePlanning
 
 MAX_EXECUTIONS = 200_000
 """Most executions (points × repeats) a sweep may have."""
@@ -51,6 +54,7 @@ class SweepOptions:
         rate: control rate [Hz].
         confirm_after: the emulated operator confirms a wait this long after it starts [s].
         separation: the inputs of the ISO/TS 15066 S_p.
+        planning: the online planners' settings (budget, latency); None: the defaults.
         resume: keep the rows already in the folder (which must be of this very sweep).
     """
 
@@ -64,6 +68,7 @@ class SweepOptions:
     rate: float = 100.0
     confirm_after: float = 2.0
     separation: SeparationParameters = field(default_factory=SeparationParameters)
+    planning: OnlinePlanning | None = None
     resume: bool = False
 
 
@@ -151,6 +156,7 @@ def run_study(
         sensor=options.sensor,
         rate=options.rate,
         confirm_after=options.confirm_after,
+        planning=options.planning,
     )
     prepare(scenario)  # a bad trace or obstruction is refused here, not in a worker
     columns = ["point", "repeat", "seed", *grid.names, *OUTCOME_COLUMNS]

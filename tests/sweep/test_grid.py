@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.errors import UserError
@@ -137,3 +139,34 @@ def test_bad_sensor_settings_name_their_options():
         "--stale-after",
     ]
     assert "sensor noise -1.0 m must be >= 0" in err.value.diagnostics[1].message
+
+
+def test_planning_settings_of_the_command_line():
+    from paci_cli.cli.sweep import _planning
+
+    assert _planning(None, "model") is None
+    assert (_planning(300, "model").budget, _planning(300, "model").latency) == (300, None)
+    assert _planning(None, "0.05").latency == 0.05
+    with pytest.raises(UserError, match="expected 'model' or seconds >= 0"):
+        _planning(None, "-1")
+
+
+_PIECES = "d R t costs.replan.dist alert_distance = : , 0.1 -2 1e9 nan inf 3 0 x 1000000 0.05 ."
+_pieces = st.sampled_from([*_PIECES.split(), "", " ", "=="])
+
+
+@settings(deadline=None, max_examples=300)
+@given(st.lists(st.one_of(_pieces, st.text(max_size=4)), max_size=8).map("".join))
+def test_any_grid_text_is_an_axis_or_a_located_error(text):
+    try:
+        axis = parse_axis(text, 1)
+    except UserError as err:
+        (diagnostic,) = err.diagnostics
+        assert diagnostic.code == "sweep-grid" and (diagnostic.line, diagnostic.file) == (
+            1,
+            "--grid",
+        )
+        assert 1 <= diagnostic.col <= len(text) + 1
+        return
+    assert 1 <= len(axis.values) <= MAX_AXIS_VALUES
+    assert all(v == v and abs(v) != float("inf") for v in axis.values)

@@ -16,6 +16,7 @@ from paci_cli.api import run_sweep
 from paci_cli.errors import UserError
 from paci_cli.human.sensor import SensorOptions
 from paci_cli.human.synth import Obstruction
+from paci_cli.run.replanning import OnlinePlanning
 from paci_cli.sweep.execution import STATUSES
 from paci_cli.sweep.executors import InProcess
 from paci_cli.sweep.results import read_rows
@@ -141,6 +142,7 @@ def small(plan_file, tmp_path_factory):
         ({"sensor": SensorOptions(latency=0.1)}, "sensor"),
         ({"obstruction": Obstruction(SEGMENT, at=0.4, duration=15.0)}, "human"),
         ({"segments": (SEGMENT, "descend-C")}, "segments"),
+        ({"planning": OnlinePlanning(budget=500)}, "planning"),
     ],
 )
 def test_resume_refuses_a_folder_of_another_sweep(plan_file, small, change, key):
@@ -259,6 +261,10 @@ def test_sweep_takes_the_sensor_options_of_run(plan_file, tmp_path):
     done = subprocess.run(
         [
             *_cli(plan_file, tmp_path, "--sensor-latency", "0.1", "--stale-after", "5"),
+            "--planning-budget",
+            "700",
+            "--planning-latency",
+            "0",
             "--repeats",
             "1",
             "--sensor-rate",
@@ -270,7 +276,9 @@ def test_sweep_takes_the_sensor_options_of_run(plan_file, tmp_path):
         timeout=120,
     )
     assert done.returncode == 0, done.stderr
-    sensor = json.loads((tmp_path / "manifest.json").read_text())["sensor"]
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    assert (manifest["planning"]["budget"], manifest["planning"]["latency"]) == (700, 0.0)
+    sensor = manifest["sensor"]
     assert sensor == {"rate": 10.0, "noise": 0.01, "latency": 0.1, "stale_after": 5.0}
     with (tmp_path / "summary.csv").open() as handle:
         first = next(csv.DictReader(handle))
