@@ -169,6 +169,9 @@ def run_study(
         for repeat in range(options.repeats)
     }
     out.mkdir(parents=True, exist_ok=True)
+    if not options.resume:  # a fresh sweep: no summary or plot of an earlier one stays beside it
+        for name in ("summary.csv", "execution_time.png", "execution_time.svg"):
+            (out / name).unlink(missing_ok=True)
     results = ResultsFile(out / "results.csv", columns, expected, options.resume)
     written = manifest.write(out, record)
     jobs = [
