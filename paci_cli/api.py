@@ -16,6 +16,8 @@ from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
     from paci_cli.plan.model import Plan
+    from paci_cli.run.directory import RunDirectory
+    from paci_cli.run.summary import RunSummary
 
 
 @dataclass
@@ -78,24 +80,48 @@ def task_schema() -> dict[str, Any]:
     }
 
 
-def write_schemas(folder: Path) -> list[Path]:
-    """Write the JSON Schemas of the task file and the occupancy file into ``folder``."""
+def file_schemas() -> dict[str, dict[str, Any]]:
+    """The JSON Schema of every file paci reads or writes, by file name."""
     from pydantic import TypeAdapter
 
     from paci_cli.human.occupancy import VolumeFile
+    from paci_cli.plan.model import Plan
+    from paci_cli.run.summary import RunSummary
+
+    draft = "https://json-schema.org/draft/2020-12/schema"
+    return {
+        "task.schema.json": task_schema(),
+        "volumes.schema.json": {
+            "$schema": draft,
+            **TypeAdapter(VolumeFile).json_schema(),
+            "title": "paci occupancy volumes",
+        },
+        "plan.schema.json": {
+            "$schema": draft,
+            **Plan.model_json_schema(),
+            "title": "paci compiled plan",
+            "description": "What paci compile writes (docs/plan-format.md).",
+        },
+        "run-summary.schema.json": {
+            "$schema": draft,
+            **RunSummary.model_json_schema(by_alias=True),
+            "title": "paci run summary",
+            "description": "summary.json of a run directory (docs/online.md).",
+        },
+    }
+
+
+def write_schemas(folder: Path) -> list[Path]:
+    """Write the JSON Schemas of paci's files (task, volumes, plan, run summary) into ``folder``."""
     from paci_cli.io import atomic_write_text
 
     folder.mkdir(parents=True, exist_ok=True)
-    target = folder / "task.schema.json"
-    atomic_write_text(target, json.dumps(task_schema(), indent=2, sort_keys=True) + "\n")
-    volumes = {
-        "$schema": "https://json-schema.org/draft/2020-12/schema",
-        **TypeAdapter(VolumeFile).json_schema(),
-        "title": "paci occupancy volumes",
-    }
-    other = folder / "volumes.schema.json"
-    atomic_write_text(other, json.dumps(volumes, indent=2, sort_keys=True) + "\n")
-    return [target, other]
+    written = []
+    for name, schema in file_schemas().items():
+        target = folder / name
+        atomic_write_text(target, json.dumps(schema, indent=2, sort_keys=True) + "\n")
+        written.append(target)
+    return written
 
 
 @dataclass(frozen=True)
@@ -209,6 +235,27 @@ def run_plan_files(
     return simulate(
         plan, robot, trace, sensor_options or SensorOptions(), options, recorder, on_cycle
     )
+
+
+def read_run_summary(folder: Path) -> RunSummary:
+    """The summary of a run directory, checked (see :mod:`paci_cli.run.directory`)."""
+    from paci_cli.run.directory import read_summary
+
+    if not folder.is_dir():
+        from paci_cli.errors import UserError
+
+        raise UserError(
+            f"not a run directory: {folder}",
+            [Diagnostic(str(folder), 0, 0, "run-dir", f"no such folder: {folder}")],
+        )
+    return read_summary(folder)
+
+
+def read_run(folder: Path) -> RunDirectory:
+    """A run directory read back and checked: summary, events, telemetry."""
+    from paci_cli.run.directory import read_run_directory
+
+    return read_run_directory(folder)
 
 
 def synthesize_trace(plan_path: Path, out: Path, obstruction: Any = None, **settings: Any) -> int:
@@ -587,7 +634,7 @@ def check_hov(
                 SimBackend(),
                 RunOptions(seed=seed + k, confirm_after=confirm_after),
             )
-            durations += [s["duration"] for s in result.summary["segments"] if s["id"] == segment]
+            durations += [s.duration for s in result.summary.segments if s.id == segment]
         simulated = sum(durations) / len(durations) if durations else float("nan")
         rows.append(
             {

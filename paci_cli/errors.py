@@ -61,6 +61,7 @@ CODES: dict[str, str] = {
     "trace-event": "an unknown trace event",
     "trace-part": "a body part that first appears after the trace's first time stamp",
     "run-option": "a run option that does not fit the plan (segment, behaviour, rate)",
+    "run-dir": "a run directory that is missing, unreadable or inconsistent",
     "edo": "the e.DO refused, failed or did not answer a command (the stream stopped)",
     "sweep-grid": "a sweep grid, segment choice or grid point that cannot be run (d = t - R <= 0)",
 }

@@ -14,7 +14,7 @@ from pydantic import Field, field_validator
 from pydantic_core import PydanticCustomError
 
 from paci_cli.registry import did_you_mean
-from paci_cli.spec.common import NonNegativeFloat, PositiveFloat, StrictModel
+from paci_cli.spec.common import NonNegativeFloat, PlanningBudget, PositiveFloat, StrictModel
 
 
 class Cost(NamedTuple):
@@ -62,10 +62,15 @@ class BehaviorSpec(StrictModel):
     """[m]: below it the fail-safe takes over."""
     alert_distance: PositiveFloat | None = None
     """[m]: the alert sounds within it."""
+    replan_budget: PlanningBudget | None = None
+    """Validity checks one online replan/reconnect attempt may spend [-] (else the default)."""
     costs: dict[str, CostOverride] = Field(default_factory=dict)
 
     controllers: ClassVar[tuple[str, ...]] = ()
     default_costs: ClassVar[dict[str, Cost]] = {}
+    for_waits: ClassVar[bool] = False
+    """True for a behaviour that supervises waits (and only waits): the robot stands still
+    and contact is allowed. Every other behaviour supervises motions."""
 
     @classmethod
     def kind_name(cls) -> str:

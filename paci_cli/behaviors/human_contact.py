@@ -15,3 +15,4 @@ class Spec(BehaviorSpec):
     default_costs: ClassVar[dict[str, Cost]] = {
         "allowed_contact": Cost(base=0.0, dist=0.0, delay=0.0),
     }
+    for_waits: ClassVar[bool] = True

@@ -20,6 +20,16 @@ def _behaviors(values: list[str]) -> dict[str, str]:
     return out
 
 
+def _latency(text: str) -> str:
+    from paci_cli.run.latency import parse_latency
+
+    try:
+        parse_latency(text)
+    except ValueError:
+        raise typer.BadParameter(f"{text!r}: 'model' or a number of seconds >= 0") from None
+    return text
+
+
 @boundary
 def run(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
@@ -33,6 +43,21 @@ def run(
         float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
     ] = None,
     seed: Annotated[int, typer.Option(help="Seed of the sensor noise and online planners.")] = 0,
+    planning_budget: Annotated[
+        int | None,
+        typer.Option(
+            help="Validity checks per online replan/reconnect attempt (default: the plan's).",
+            min=1,
+        ),
+    ] = None,
+    planning_latency: Annotated[
+        str,
+        typer.Option(
+            help="Simulated duration of an online planning attempt: 'model' (from its work), "
+            "or seconds (0: instantaneous).",
+            callback=_latency,
+        ),
+    ] = "model",
     backend: Annotated[str, typer.Option(help="Robot backend.")] = "sim",
     behavior: Annotated[
         list[str] | None,
@@ -55,10 +80,12 @@ def run(
     """Execute a plan against a human trace; write summary.json, events.jsonl, telemetry.csv."""
     from paci_cli.api import run_plan_files
     from paci_cli.backends import BACKENDS
-    from paci_cli.cli.render import print_run_table
+    from paci_cli.cli.render_run import print_run_table
     from paci_cli.errors import Diagnostic, UserError
     from paci_cli.human.sensor import SensorOptions
+    from paci_cli.run.latency import parse_latency
     from paci_cli.run.loop import RunOptions
+    from paci_cli.run.replanning import OnlinePlanning
 
     if backend not in BACKENDS:
         raise UserError(
@@ -80,6 +107,8 @@ def run(
         behaviors=_behaviors(behavior or []),
         wait_for_enter=enter if interactive else None,
         confirm_after=confirm_after,
+        online_planning=OnlinePlanning(latency=parse_latency(planning_latency)),
+        planning_budget=planning_budget,
     )
     sensor = SensorOptions(
         rate=sensor_rate,
@@ -94,7 +123,7 @@ def run(
     if quiet or not console.is_terminal:
         result = run_plan_files(plan, human, out, options, sensor)
     else:
-        from paci_cli.cli.render import LiveRunView
+        from paci_cli.cli.render_run import LiveRunView
 
         with LiveRunView(console) as view:
             result = run_plan_files(plan, human, out, options, sensor, on_cycle=view.update)
@@ -102,6 +131,6 @@ def run(
         print_run_table(result.summary)
         print(
             f"{out}: {result.status}"
-            + (f" ({result.summary['reason']})" if result.summary["reason"] else "")
+            + (f" ({result.summary.reason})" if result.summary.reason else "")
         )
     raise typer.Exit(result.exit_code)

@@ -80,6 +80,7 @@ def _behavior_ref(spec: BehaviorSpec, loaded: LoadedTask) -> BehaviorRef:
         inflation_radius=distances.inflation,
         emergency_distance=distances.emergency,
         alert_distance=distances.alert,
+        replan_budget=spec.replan_budget or d.replan_budget,
     )
 
 

@@ -1,4 +1,4 @@
-"""Alert: an alarm while an obstacle is within the alert distance; the motion is unchanged."""
+"""Alert: the motion goes on unchanged while the run's alarm tells the operator to keep clear."""
 
 from __future__ import annotations
 
@@ -8,25 +8,16 @@ from paci_cli.controllers.base import Controller, Situation
 
 
 class Alert(Controller):
-    """Sound an alarm while an obstacle is within the alert distance; motion unchanged."""
+    """Keep moving; the alarm sounds while an obstacle is within the alert distance.
+
+    The alarm itself (:mod:`paci_cli.run.alarm`) belongs to the run: it is armed in every
+    segment whose behaviour has this controller and follows the separation, so it neither
+    stops when stop and go takes over nor toggles at segment boundaries.
+    """
 
     kind: ClassVar[str] = "alert"
-
-    def initialise(self, now: float) -> None:
-        """Start silent."""
-        super().initialise(now)
-        self.sounding = False
+    reacts: ClassVar[bool] = False
 
     def update(self, situation: Situation) -> float:
-        """Keep moving; switch the alarm on and off with the distance."""
-        near = situation.distance <= self.segment.distances.alert
-        if near != self.sounding:
-            self.sounding = near
-            self.segment.set_alert(near, situation.t, situation.distance)
+        """Keep moving."""
         return 1.0
-
-    def terminate(self, now: float) -> None:
-        """Silence the alarm."""
-        if self.sounding:
-            self.sounding = False
-            self.segment.set_alert(False, now, float("inf"))

@@ -48,9 +48,6 @@ class SegmentServices(Protocol):
     def emit(self, kind: str, t: float, **fields: Any) -> None:
         """Record an event of this segment."""
 
-    def set_alert(self, on: bool, t: float, distance: float) -> None:
-        """Switch the operator alarm on or off."""
-
     def problem(self) -> Problem:
         """The planning problem as it stands now: the robot's stop and the sensed human."""
 
@@ -72,6 +69,10 @@ class Controller:
     kind: ClassVar[str] = ""
     moves: ClassVar[bool] = True
     """False for controllers that keep the robot still (allowed contact, fail-safe)."""
+    reacts: ClassVar[bool] = True
+    """False for a controller that moves on whatever the separation (alert): the switching
+    logic never hands a robot held for an obstacle to it, so the holding controller resumes by
+    its own rule."""
     costed: ClassVar[bool] = True
     """False for controllers outside the cost tables (fail-safe overrides them all)."""
     telemetry: ClassVar[tuple[str, ...]] = ()

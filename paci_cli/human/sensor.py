@@ -33,7 +33,13 @@ class SensorReading(NamedTuple):
 
 
 class Sensor(Protocol):
-    """Anything that gives the latest reading at control time ``t`` [s]."""
+    """Anything that gives the latest reading at control time ``t`` [s].
+
+    ``noise`` bounds how far a sensed capsule end may be from the true one [m] (0 for an
+    exact source): the loop allows for it before it calls a detour's clearance violated.
+    """
+
+    noise: float
 
     def read(self, t: float) -> SensorReading:
         """The latest reading available at time ``t``."""
@@ -72,6 +78,7 @@ class EmulatedSensor:
     def __init__(self, trace: HumanTrace, options: SensorOptions | None = None) -> None:
         self.trace = trace
         self.options = options or SensorOptions()
+        self.noise = self.options.noise
         self._tracks = {name: track.arrays() for name, track in trace.parts.items()}
         self._cached: SensorReading | None = None
         self._valid_from = math.inf

@@ -105,6 +105,8 @@ class BehaviorRef(_Model):
     inflation_radius: float
     emergency_distance: float
     alert_distance: float
+    replan_budget: int = 2_000
+    """Validity checks one online planning attempt may spend [-]."""
 
     @property
     def distances(self) -> SafetyDistances:
@@ -199,6 +201,11 @@ class SegmentRef(_Model):
     stats: StatsRef = Field(default_factory=StatsRef)
     candidates: list[CandidateRef] = Field(default_factory=list)
     """For human_occupancy_volumes segments: every candidate and the numbers behind the choice."""
+
+    @property
+    def is_wait(self) -> bool:
+        """A wait for the operator's confirmation (tool_operation ``wait``)."""
+        return self.tool is not None and self.tool.action == "wait"
 
 
 class Plan(_Model):

@@ -6,16 +6,12 @@ Fig. 9; the separation plot marks each segment's t and R.
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from paci_cli.errors import Diagnostic, UserError
 
 
 @dataclass
@@ -30,34 +26,21 @@ class RunData:
 
 
 def read_run(path: Path) -> RunData:
-    """Read summary.json, telemetry.csv and events.jsonl of a run directory.
+    """Read a run directory (checked by :func:`paci_cli.run.directory.read_run_directory`).
 
     Raises:
-        UserError: a file is missing or unreadable.
+        UserError: a file is missing, unreadable or inconsistent.
     """
-    try:
-        summary = json.loads((path / "summary.json").read_text(encoding="utf-8"))
-        with (path / "telemetry.csv").open(encoding="utf-8") as handle:
-            rows = list(csv.DictReader(handle))
-        events = [
-            json.loads(line)
-            for line in (path / "events.jsonl").read_text(encoding="utf-8").splitlines()
-            if line
-        ]
-    except (OSError, json.JSONDecodeError, csv.Error) as exc:
-        raise UserError(
-            f"not a run directory: {path}",
-            [
-                Diagnostic(
-                    str(path), 0, 0, "file-not-found", f"cannot read the run in {path}: {exc}"
-                )
-            ],
-        ) from None
-    columns: dict[str, list[Any]] = {k: [] for k in (rows[0] if rows else {})}
-    for row in rows:
-        for key, value in row.items():
-            columns[key].append(value)
-    return RunData(path.name or str(path), path, summary, columns, events)
+    from paci_cli.run.directory import read_run_directory
+
+    run = read_run_directory(path)
+    return RunData(
+        run.name or str(path),
+        path,
+        run.summary.model_dump(mode="json", by_alias=True),
+        dict(run.telemetry),
+        [e.model_dump(mode="json") for e in run.events],
+    )
 
 
 def _floats(values: list[str]) -> list[float]:

@@ -1,17 +1,19 @@
 """The online loop (DESIGN §6): fixed control step, sensor, distance, costs, switching, command.
 
-Each cycle: read the latest sensor sample; compute the minimum robot-human distance (coal);
-check the emergencies (e-stop, separation below the emergency distance, sensor fault), which
-hand control to the fail-safe; let the segment's behaviour pick the cheapest controller; let
-that controller set the path rate (or a new path); command the backend; record. A segment
-starts only when the previous one has reported completion (paper §4).
+Each cycle (:meth:`OnlineRun.cycle`): sense — read the latest sensor sample and the robot's
+joints, compute the minimum robot-human distance (coal); guard — the emergencies (e-stop,
+separation below the emergency distance, sensor fault) hand control to the fail-safe; confirm
+— a wait ends on the operator's confirmation; act — the segment's behaviour picks the cheapest
+controller, which sets the path rate (or a new path), and the backend is commanded; the alarm
+follows the separation; the observers (recorder, live view) are told. A segment starts only when
+the previous one has reported completion (paper §4).
 """
 
 from __future__ import annotations
 
-import hashlib
 import math
 import time
+import traceback
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -19,23 +21,24 @@ from typing import Any
 import numpy as np
 
 from paci_cli.backends.base import RobotBackend
-from paci_cli.behaviors import BEHAVIORS
-from paci_cli.errors import Diagnostic, UserError
 from paci_cli.human.sensor import Sensor, SensorOptions, SensorReading
 from paci_cli.human.trace import HumanTrace
 from paci_cli.kin.collision import CollisionWorld, DistanceQuery, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
-from paci_cli.plan.model import BehaviorRef, CostRef, Plan
+from paci_cli.plan.model import Plan
+from paci_cli.run.alarm import Alarm
+from paci_cli.run.context import RunContext
 from paci_cli.run.follower import Command
 from paci_cli.run.latency import LatencyModel
+from paci_cli.run.observers import LiveView, RecorderObserver, RunObserver
+from paci_cli.run.overrides import check_overrides, override_behavior
 from paci_cli.run.recorder import RunRecorder
-from paci_cli.run.replanning import OnlinePlanning, Work, warm_up
+from paci_cli.run.replanning import OnlinePlanning, PlanningGuardExceeded, warm_up
 from paci_cli.run.segment import SegmentRun
+from paci_cli.run.summary import PlanningSummary, PlanRef, RunSummary, SegmentSummary, Status
 
 PAYLOAD_RADIUS = 0.026
 """Radius of the sphere that stands for a carried block [m] (a 30 mm cube's half-diagonal)."""
-
-EXIT_CODES = {"completed": 0, "failsafe": 4, "interrupted": 130, "stalled": 1, "timeout": 1}
 
 
 @dataclass(frozen=True)
@@ -50,6 +53,8 @@ class RunOptions:
         behaviors: per segment id, a behaviour kind that replaces the plan's (with its default
             cost table and the plan's distances), e.g. to compare with ``unlimited_time_stop``.
         online_planning: the replan/reconnect planner settings.
+        planning_budget: validity checks per online planning attempt for every segment
+            (``--planning-budget``); ``None``: each segment's ``replan_budget`` from the plan.
         wait_for_enter: called at a wait without a confirm left in the trace; returns when
             the operator pressed ENTER (``--interactive``); ``None``: the run ends ``stalled``.
         confirm_after: an emulated operator who confirms every wait this long after it
@@ -62,152 +67,302 @@ class RunOptions:
     max_time: float | None = None
     behaviors: dict[str, str] = field(default_factory=dict)
     online_planning: OnlinePlanning = field(default_factory=OnlinePlanning)
+    planning_budget: int | None = None
     wait_for_enter: Callable[[str], None] | None = None
     confirm_after: float | None = None
 
     def __post_init__(self) -> None:
         if not 1.0 <= self.rate <= 10_000.0:
             raise ValueError("rate must be within 1..10000 Hz")
-
-
-@dataclass
-class RunDiagnostics:
-    """Wall-clock measurements of a run (benchmarks, ``--verbose``): never in its results.
-
-    Attributes:
-        planning: (kind, succeeded, wall time [s]) of every online planning attempt.
-    """
-
-    planning: list[tuple[str, bool, float]] = field(default_factory=list)
-
-
-@dataclass
-class RunContext:
-    """What the segments and controllers share during a run."""
-
-    robot: RobotModel
-    static: list[ObstacleShape]
-    backend: RobotBackend
-    velocity_limits: FloatArray
-    acceleration_limits: FloatArray
-    step: float
-    seed: int
-    online_planning: OnlinePlanning
-    recorder: RunRecorder | None
-    reading: SensorReading
-    latency_model: LatencyModel = field(default_factory=LatencyModel)
-    noise_allowance: float = 0.005
-    """How much closer than a detour's inflation the sensed human may seem before it counts as
-    a virtual collision [m]: the sensor noise moves the capsules' ends."""
-    diagnostics: RunDiagnostics = field(default_factory=lambda: RunDiagnostics())
-    """Wall-clock measurements of this run: never part of its results."""
-    detours: list[tuple[str, Any, float, FloatArray]] = field(default_factory=list)
-    """(segment id, capsules sensed at planning, inflation kept [m], new path q) per detour."""
-    cycle_times: list[float] = field(default_factory=list)
-    """Wall time of every control cycle [s]."""
-    planned_cycles: list[int] = field(default_factory=list)
-    """Indices of the cycles in which an online plan was computed."""
-    cycle: int = 0
-    events: list[dict[str, Any]] = field(default_factory=list)
-
-    def emit(self, kind: str, t: float, segment: str, **fields: Any) -> None:
-        """Record an event."""
-        record = {"time": round(t, 4), "segment": segment, "type": kind, **fields}
-        self.events.append(record)
-        if self.recorder is not None:
-            self.recorder.event(record)
-
-    def planning_latency(self, work: Work) -> float:
-        """Simulated duration of an online planning attempt that did ``work`` [s]."""
-        fixed = self.online_planning.latency
-        if fixed is not None:
-            return fixed
-        return self.latency_model.latency(work.checks, work.gridpoints)
-
-    def plan_seed(self, segment: int, attempt: int) -> int:
-        """A distinct positive OMPL seed per online planning attempt."""
-        digest = hashlib.sha256(f"run:{self.seed}:{segment}:{attempt}".encode()).digest()
-        return int.from_bytes(digest[:4], "little") % 2_147_483_646 + 1
+        if self.planning_budget is not None and self.planning_budget < 1:
+            raise ValueError("the planning budget must be at least one validity check")
 
 
 @dataclass
 class RunResult:
-    """The outcome: status, summary (as written to summary.json), events, and the context."""
+    """The outcome: the summary (as written to summary.json), the events, and the context."""
 
-    status: str
-    summary: dict[str, Any]
+    summary: RunSummary
     events: list[dict[str, Any]]
     context: RunContext
 
     @property
+    def status(self) -> Status:
+        """Completed / failsafe / interrupted / stalled / timeout."""
+        return self.summary.status
+
+    @property
     def exit_code(self) -> int:
         """DESIGN §1: 0 completed, 4 fail-safe, 130 interrupted, 1 stalled or timed out."""
-        return EXIT_CODES[self.status]
+        return self.summary.exit_code
 
 
-def _override(plan_behavior: BehaviorRef, kind: str) -> BehaviorRef:
-    spec = BEHAVIORS.get(kind)
-    return BehaviorRef(
-        kind=kind,
-        controllers=list(spec.controllers),
-        costs={
-            k: CostRef(base=c.base, dist=c.dist, delay=c.delay)
-            for k, c in spec.default_costs.items()
-        },
-        reaction_distance=plan_behavior.reaction_distance,
-        inflation_radius=plan_behavior.inflation_radius,
-        emergency_distance=plan_behavior.emergency_distance,
-        alert_distance=plan_behavior.alert_distance,
-    )
+class OnlineRun:
+    """One execution of a plan: the tick loop and its named steps."""
 
-
-def check_overrides(plan: Plan, behaviors: dict[str, str]) -> None:
-    """Refuse overrides naming unknown segments or behaviours, or unsafe combinations."""
-    ids = {s.id: s for s in plan.segments}
-    problems = []
-    for segment, kind in behaviors.items():
-        if segment not in ids:
-            problems.append(f"--behavior {segment}={kind}: the plan has no segment '{segment}'")
-        elif kind not in BEHAVIORS:
-            problems.append(f"--behavior {segment}={kind}: no behaviour '{kind}'")
-        else:
-            tool = ids[segment].tool
-            wait = tool is not None and tool.action == "wait"
-            if wait != (kind == "human_contact"):
-                problems.append(
-                    f"--behavior {segment}={kind}: waits take human_contact, and only waits do"
-                )
-    if problems:
-        raise UserError(
-            problems[0], [Diagnostic("--behavior", 0, 0, "run-option", p) for p in problems]
+    def __init__(
+        self,
+        plan: Plan,
+        robot: RobotModel,
+        sensor: Sensor,
+        estops: list[float],
+        confirms: list[float],
+        backend: RobotBackend,
+        options: RunOptions,
+        observers: list[RunObserver],
+    ) -> None:
+        self.plan = plan
+        self.sensor = sensor
+        self.backend = backend
+        self.options = options
+        self.observers = observers
+        self.step = 1.0 / options.rate
+        static = [
+            ObstacleShape(o.name, o.kind, tuple(o.dims), tuple(o.translation), tuple(o.quaternion))  # type: ignore[arg-type]
+            for o in plan.scene
+        ]
+        self.context = RunContext(
+            robot=robot,
+            static=static,
+            backend=backend,
+            velocity_limits=np.array(plan.robot.limits.velocity),
+            acceleration_limits=np.array(plan.robot.limits.acceleration),
+            step=self.step,
+            seed=options.seed,
+            online_planning=options.online_planning,
+            planning_budget=options.planning_budget,
+            reading=sensor.read(0.0),
+            latency_model=LatencyModel.for_robot(
+                robot.name, len(CollisionWorld(robot, static).geometry.collisionPairs)
+            ),
+            noise_allowance=0.005 + 2.0 * sensor.noise,
+            listeners=list(observers),
         )
+        self.nominal = sum(s.nominal_duration for s in plan.segments)
+        self.max_time = (
+            options.max_time if options.max_time is not None else 10 * self.nominal + 60.0
+        )
+        self.query = DistanceQuery(robot, PAYLOAD_RADIUS)
+        self.alarm = Alarm(backend)
+        self.pending_confirms = sorted(confirms)
+        self.first_estop = min(estops) if estops else math.inf
+        self.summaries: list[SegmentSummary] = []
+        self.failsafe_reason: str | None = None
+        self.last_sample = -2
+        self.k = 0
+        self.index = 0
+        self.segment_start = 0.0
+        self.current: SegmentRun
+
+    # -- segments ----------------------------------------------------------------------
+    def start_segment(self, i: int, now: float, previous: Command | None) -> SegmentRun:
+        """Start the plan's ``i``-th segment at ``now`` [s], the robot as last commanded."""
+        ref = self.plan.segments[i]
+        behavior = ref.behavior
+        if ref.id in self.options.behaviors:
+            behavior = override_behavior(behavior, self.options.behaviors[ref.id])
+        run = SegmentRun(self.context, ref, behavior, now, previous)
+        if self.failsafe_reason is not None:
+            run.enter_failsafe(now)
+        self.context.emit(
+            "segment_start", now, ref.id, behavior=behavior.kind, controller=run.active_name
+        )
+        tool = ref.tool
+        if tool is not None and tool.action in ("open", "close") and tool.width_after is not None:
+            self.backend.gripper(tool.width_after)
+            self.query.set_carrying(tool.action == "close")
+        self.current = run
+        self.segment_start = now
+        return run
+
+    # -- the steps of a cycle ----------------------------------------------------------
+    def sense(self, t: float) -> tuple[SensorReading, float]:
+        """The latest sensor reading and the robot-human distance [m] at ``t``."""
+        reading = self.sensor.read(t)
+        self.context.reading = reading
+        if reading.sample != self.last_sample:
+            self.query.set_capsules(reading.capsules)
+            self.last_sample = reading.sample
+            for observer in self.observers:
+                observer.sample(t, reading)
+        return reading, self.query.distance(self.backend.read_state())
+
+    def guard(self, t: float, reading: SensorReading, distance: float) -> None:
+        """Hand control to the fail-safe on an emergency (once)."""
+        if self.failsafe_reason is not None:
+            return
+        current = self.current
+        cause = None
+        if t >= self.first_estop:
+            cause = "emergency stop (estop event)"
+        elif reading.fault is not None:
+            cause = f"sensor fault: {reading.fault}"
+            self.context.emit("sensor_fault", t, current.segment.id, detail=reading.fault)
+        elif not math.isfinite(distance) and len(reading.names) > 0:
+            cause = "sensor fault: invalid separation"
+        elif distance < current.distances.emergency and current.active_name != "allowed_contact":
+            cause = (
+                f"separation {distance:.3f} m below the emergency distance "
+                f"{current.distances.emergency:g} m"
+            )
+        if cause is not None:
+            self.failsafe_reason = cause
+            self.context.emit("failsafe", t, current.segment.id, reason=cause)
+            current.enter_failsafe(t)
+
+    def confirm(self, t: float) -> str | None:
+        """End a wait on the operator's confirmation; a reason to stop when none can come."""
+        current = self.current
+        if not current.is_wait or current.confirmed or self.failsafe_reason is not None:
+            return None
+        after = self.options.confirm_after
+        if after is not None:
+            if t >= self.segment_start + after - 1e-9:
+                current.confirm(t)
+        elif self.pending_confirms and self.pending_confirms[0] <= t:
+            self.pending_confirms.pop(0)
+            current.confirm(t)
+        elif not self.pending_confirms:
+            if self.options.wait_for_enter is None:
+                return f"no confirmation left for wait '{current.segment.id}'"
+            tool = current.segment.tool
+            self.options.wait_for_enter((tool.message if tool else None) or current.segment.id)
+            current.confirm(t)
+        return None
+
+    def act(self, t: float, distance: float) -> Command:
+        """Costs, switching, the active controller, the motion; command the backend."""
+        command = self.current.step(t, self.step, distance)
+        self.backend.write_command(command.q, command.qd)
+        self.alarm.update(t, self.current, distance)
+        for observer in self.observers:
+            observer.cycle(t, self.current, distance, command)
+        return command
+
+    def advance(self, t: float) -> tuple[Status, str] | None:
+        """After a cycle: end the run or the segment; the run's end status if it ended."""
+        current = self.current
+        end = t + self.step
+        if self.failsafe_reason is not None and current.follower.stopped:
+            self.backend.stop()
+            self.summaries.append(current.summary(self.segment_start, end))
+            return "failsafe", self.failsafe_reason
+        if current.done:
+            current.finish(end)
+            self.context.emit(
+                "segment_end", end, current.segment.id, duration=round(end - self.segment_start, 4)
+            )
+            self.summaries.append(current.summary(self.segment_start, end))
+            self.index += 1
+            if self.index >= len(self.plan.segments):
+                return "completed", ""
+            self.start_segment(self.index, end, current.follower.last)
+        if t >= self.max_time:
+            return "timeout", f"the run exceeded {self.max_time:g} s of simulated time"
+        return None
+
+    def cycle(self, t: float) -> tuple[Status, str] | None:
+        """One control cycle at time ``t`` [s]; the run's end status if it ended."""
+        reading, distance = self.sense(t)
+        self.guard(t, reading, distance)
+        stalled = self.confirm(t)
+        if stalled is not None:
+            return "stalled", stalled
+        self.act(t, distance)
+        return self.advance(t)
+
+    # -- the run -------------------------------------------------------------------------
+    def execute(self) -> RunResult:
+        """Run the tick loop to the end of the plan (or an emergency, timeout, Ctrl-C)."""
+        controllers = {k for s in self.plan.segments for k in s.behavior.controllers}
+        if controllers & {"replan", "reconnect"}:
+            warm_up()
+        self.backend.start(np.array(self.plan.robot.home))
+        self.start_segment(0, 0.0, None)
+        cycle_times = self.context.diagnostics.cycle_times
+        ended: tuple[Status, str] | None = None
+        try:
+            while ended is None:
+                began = time.perf_counter()  # diagnostics and pacing only
+                ended = self.cycle(self.k * self.step)
+                cycle_times.append(time.perf_counter() - began)
+                self.k += 1
+                self.context.cycle = self.k
+                if ended is None and self.backend.realtime:
+                    time.sleep(max(0.0, self.step - (time.perf_counter() - began)))
+        except KeyboardInterrupt:
+            ended = "interrupted", "interrupted by the user (Ctrl-C)"
+            self.backend.stop()
+        except PlanningGuardExceeded as exc:
+            reason = f"online planning guard: {exc}"
+            self._failsafe_event(reason)
+            ended = "failsafe", reason
+        except Exception as exc:  # an internal error: the fail-safe ends the run
+            reason = f"internal error: {type(exc).__name__}: {exc}"
+            self._failsafe_event(reason, traceback=traceback.format_exc())
+            ended = "failsafe", reason
+        status, why = ended or ("failsafe", "internal error: the loop ended without a status")
+        return self.finish(status, why)
+
+    def _failsafe_event(self, reason: str, **fields: str) -> None:
+        self.context.emit(
+            "failsafe", self.k * self.step, self.current.segment.id, reason=reason, **fields
+        )
+        self.backend.stop()
+
+    def finish(self, status: Status, reason: str) -> RunResult:
+        """Write the summary; tell the observers; release the backend."""
+        end_time = self.k * self.step
+        current = self.current
+        if status != "completed" and (
+            not self.summaries or self.summaries[-1].id != current.segment.id
+        ):
+            self.summaries.append(current.summary(self.segment_start, end_time))
+        events = self.context.events
+        attempts = [e for e in events if e["type"] in ("replan", "reconnect")]
+        latency = self.options.online_planning.latency
+        summary = RunSummary(
+            status=status,
+            reason=reason,
+            total_time=round(end_time, 4),
+            nominal_time=round(self.nominal, 4),
+            cycles=self.k,
+            rate=self.options.rate,
+            seed=self.options.seed,
+            plan=PlanRef(
+                task=self.plan.task.name, sha256=self.plan.content_sha256, seed=self.plan.seed
+            ),
+            behavior_overrides=dict(self.options.behaviors),
+            confirm_after=self.options.confirm_after,
+            sensor=_sensor_settings(self.sensor),
+            segments=self.summaries,
+            planning=PlanningSummary(
+                attempts=len(attempts),
+                failed=sum(1 for e in attempts if not e["ok"]),
+                validity_checks=sum(e["validity_checks"] for e in attempts),
+                simulated_time=round(sum(e["latency"] for e in attempts), 4),
+                budget=self.options.planning_budget or "per segment",
+                latency="model" if latency is None else latency,
+            ),
+        )
+        self.context.emit("run_end", end_time, current.segment.id, status=status, reason=reason)
+        for observer in self.observers:
+            observer.finish(summary)
+        self.backend.close()
+        return RunResult(summary, events, self.context)
 
 
-def _segment_summary(run: SegmentRun, start: float, end: float) -> dict[str, Any]:
-    s = run.stats
-    return {
-        "id": run.segment.id,
-        "index": run.segment.index,
-        "kind": run.segment.kind,
-        "behavior": run.behavior.kind,
-        "reaction_distance": run.distances.reaction,
-        "inflation_radius": run.distances.inflation,
-        "start": round(start, 4),
-        "end": round(end, 4),
-        "duration": round(end - start, 4),
-        "nominal_duration": run.segment.nominal_duration,
-        "stops": s.stops,
-        "stopped_time": round(s.stopped_time, 4),
-        "delay": round(s.delay, 4),
-        "switches": s.switches,
-        "controllers_used": s.used,
-        "min_separation": None if math.isinf(s.min_separation) else round(s.min_separation, 4),
-        "alerts": s.alerts,
-        "replans": s.replans,
-        "reconnects": s.reconnects,
-        "failed_plans": s.failed_plans,
-        "planning_time": round(s.planning_time, 4),
-    }
+def _sensor_settings(sensor: Sensor) -> dict[str, Any]:
+    options = getattr(sensor, "options", None)
+    if isinstance(options, SensorOptions):
+        return {
+            "rate": options.rate,
+            "noise": options.noise,
+            "latency": options.latency,
+            "stale_after": options.stale_after,
+            "seed": options.seed,
+        }
+    return {"noise": sensor.noise}
 
 
 def run_plan(
@@ -236,205 +391,12 @@ def run_plan(
     """
     options = options or RunOptions()
     check_overrides(plan, options.behaviors)
-    if any(k in ("replan", "reconnect") for s in plan.segments for k in s.behavior.controllers):
-        warm_up()
-    step = 1.0 / options.rate
-    static = [
-        ObstacleShape(o.name, o.kind, tuple(o.dims), tuple(o.translation), tuple(o.quaternion))  # type: ignore[arg-type]
-        for o in plan.scene
-    ]
-    context = RunContext(
-        robot=robot,
-        static=static,
-        backend=backend,
-        velocity_limits=np.array(plan.robot.limits.velocity),
-        acceleration_limits=np.array(plan.robot.limits.acceleration),
-        step=step,
-        seed=options.seed,
-        online_planning=options.online_planning,
-        recorder=recorder,
-        reading=sensor.read(0.0),
-        latency_model=LatencyModel.for_robot(
-            robot.name, len(CollisionWorld(robot, static).geometry.collisionPairs)
-        ),
-        noise_allowance=0.005 + 2.0 * getattr(getattr(sensor, "options", None), "noise", 0.0),
-    )
-    nominal = sum(s.nominal_duration for s in plan.segments)
-    max_time = options.max_time if options.max_time is not None else 10 * nominal + 60.0
-    query = DistanceQuery(robot, PAYLOAD_RADIUS)
-    q = np.array(plan.robot.home)
-    backend.start(q)
-    pending_confirms = sorted(confirms)
-    first_estop = min(estops) if estops else math.inf
-    summaries: list[dict[str, Any]] = []
-    status = "completed"
-    reason = ""
-    t = 0.0
-    k = 0
-    index = 0
-    failsafe_reason: str | None = None
-    last_sample = -2
-
-    def start_segment(i: int, now: float, previous: Command | None) -> SegmentRun:
-        ref = plan.segments[i]
-        behavior = ref.behavior
-        if ref.id in options.behaviors:
-            behavior = _override(behavior, options.behaviors[ref.id])
-        run = SegmentRun(context, ref, behavior, now, previous)
-        if failsafe_reason is not None:
-            run.enter_failsafe(now)
-        context.emit(
-            "segment_start", now, ref.id, behavior=behavior.kind, controller=run.active_name
-        )
-        if (
-            ref.tool is not None
-            and ref.tool.action in ("open", "close")
-            and ref.tool.width_after is not None
-        ):
-            backend.gripper(ref.tool.width_after)
-            query.set_carrying(ref.tool.action == "close")
-        return run
-
-    current = start_segment(0, 0.0, None)
-    segment_start = 0.0
-    try:
-        while True:
-            began = time.perf_counter()
-            t = k * step
-            reading = sensor.read(t)
-            context.reading = reading
-            if reading.sample != last_sample:
-                query.set_capsules(reading.capsules)
-                last_sample = reading.sample
-                if recorder is not None:
-                    recorder.sample(t, reading.names, reading.capsules)
-            q = backend.read_state()
-            distance = query.distance(q)
-            if failsafe_reason is None:
-                cause = None
-                if t >= first_estop:
-                    cause = "emergency stop (estop event)"
-                elif reading.fault is not None:
-                    cause = f"sensor fault: {reading.fault}"
-                    context.emit("sensor_fault", t, current.segment.id, detail=reading.fault)
-                elif not math.isfinite(distance) and len(reading.names) > 0:
-                    cause = "sensor fault: invalid separation"
-                elif (
-                    distance < current.distances.emergency
-                    and current.active_name != "allowed_contact"
-                ):
-                    cause = (
-                        f"separation {distance:.3f} m below the emergency distance "
-                        f"{current.distances.emergency:g} m"
-                    )
-                if cause is not None:
-                    failsafe_reason = cause
-                    context.emit("failsafe", t, current.segment.id, reason=cause)
-                    current.enter_failsafe(t)
-            if current.is_wait and not current.confirmed and failsafe_reason is None:
-                if options.confirm_after is not None:
-                    if t >= segment_start + options.confirm_after - 1e-9:
-                        current.confirm(t)
-                elif pending_confirms and pending_confirms[0] <= t:
-                    pending_confirms.pop(0)
-                    current.confirm(t)
-                elif not pending_confirms:
-                    if options.wait_for_enter is None:
-                        status, reason = (
-                            "stalled",
-                            f"no confirmation left for wait '{current.segment.id}'",
-                        )
-                        break
-                    options.wait_for_enter(current.segment.tool.message or current.segment.id)  # type: ignore[union-attr]
-                    current.confirm(t)
-            command = current.step(t, step, distance)
-            backend.write_command(command.q, command.qd)
-            if recorder is not None:
-                recorder.cycle(
-                    t,
-                    current.segment.id,
-                    current.active_name,
-                    current.costs,
-                    distance,
-                    current.follower.progress(),
-                    current.follower.sigma,
-                    command.q,
-                )
-            context.cycle_times.append(time.perf_counter() - began)
-            if on_cycle is not None:
-                on_cycle(t, current, distance)
-            k += 1
-            context.cycle = k
-            if failsafe_reason is not None and current.follower.stopped:
-                backend.stop()
-                status, reason = "failsafe", failsafe_reason
-                summaries.append(_segment_summary(current, segment_start, t + step))
-                break
-            if current.done:
-                end = t + step
-                current.finish(end)
-                context.emit(
-                    "segment_end", end, current.segment.id, duration=round(end - segment_start, 4)
-                )
-                summaries.append(_segment_summary(current, segment_start, end))
-                index += 1
-                if index >= len(plan.segments):
-                    break
-                current = start_segment(index, end, current.follower.last)
-                segment_start = end
-            if t >= max_time:
-                status, reason = "timeout", f"the run exceeded {max_time:g} s of simulated time"
-                break
-            if backend.realtime:
-                time.sleep(max(0.0, step - (time.perf_counter() - began)))
-    except KeyboardInterrupt:
-        status, reason = "interrupted", "interrupted by the user (Ctrl-C)"
-        backend.stop()
-    except Exception as exc:  # an internal error: the fail-safe ends the run
-        import traceback
-
-        status = "failsafe"
-        reason = f"internal error: {type(exc).__name__}: {exc}"
-        context.emit(
-            "failsafe",
-            k * step,
-            current.segment.id,
-            reason=reason,
-            traceback=traceback.format_exc(),
-        )
-        backend.stop()
-    end_time = k * step
-    if status != "completed" and (not summaries or summaries[-1]["id"] != current.segment.id):
-        summaries.append(_segment_summary(current, segment_start, end_time))
-    attempts = [e for e in context.events if e["type"] in ("replan", "reconnect")]
-    summary = {
-        "status": status,
-        "reason": reason,
-        "total_time": round(end_time, 4),
-        "nominal_time": round(nominal, 4),
-        "cycles": k,
-        "rate": options.rate,
-        "seed": options.seed,
-        "plan": {"task": plan.task.name, "sha256": plan.content_sha256, "seed": plan.seed},
-        "behavior_overrides": options.behaviors,
-        "confirm_after": options.confirm_after,
-        "segments": summaries,
-        "planning": {
-            "attempts": len(attempts),
-            "failed": sum(1 for e in attempts if not e["ok"]),
-            "validity_checks": sum(e["validity_checks"] for e in attempts),
-            "simulated_time": round(sum(e["latency"] for e in attempts), 4),
-            "budget": options.online_planning.budget,
-            "latency": "model"
-            if options.online_planning.latency is None
-            else options.online_planning.latency,
-        },
-    }
-    context.emit("run_end", end_time, current.segment.id, status=status, reason=reason)
+    observers: list[RunObserver] = []
     if recorder is not None:
-        recorder.finish(summary)
-    backend.close()
-    return RunResult(status, summary, context.events, context)
+        observers.append(RecorderObserver(recorder))
+    if on_cycle is not None:
+        observers.append(LiveView(on_cycle))
+    return OnlineRun(plan, robot, sensor, estops, confirms, backend, options, observers).execute()
 
 
 def simulate(
@@ -461,3 +423,6 @@ def simulate(
         recorder,
         on_cycle,
     )
+
+
+__all__ = ["FloatArray", "OnlineRun", "RunOptions", "RunResult", "run_plan", "simulate"]

@@ -51,7 +51,7 @@ class OnlinePlanning:
     planner: str = "RRTConnect"
     budget: int = DEFAULT_ONLINE_BUDGET
     guard: float = 10.0
-    shortcut_tries: int = 8
+    shortcut_tries: int = 32
     gridpoints_per_rad: float = 50.0
     latency: float | None = None
     retry_wait: float = 0.5

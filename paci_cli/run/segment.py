@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -23,9 +24,10 @@ from paci_cli.run.replanning import (
     first_clear_index,
     plan_around,
 )
+from paci_cli.run.summary import SegmentSummary, Switch
 
 if TYPE_CHECKING:
-    from paci_cli.run.loop import RunContext
+    from paci_cli.run.context import RunContext
 
 SWITCH_DWELL = 0.3
 """A controller stays active at least this long [s] before the logic switches again."""
@@ -95,6 +97,8 @@ class SegmentRun:
         self.behavior = behavior
         self.start_time = start_time
         self.distances: SafetyDistances = behavior.distances
+        budget = run.planning_budget or behavior.replan_budget
+        self._online = dataclasses.replace(run.online_planning, budget=budget)
         self.original = reference_of(segment)
         self.follower = Follower(self.original, run.acceleration_limits, previous)
         self.velocity_limits = run.velocity_limits * segment.velocity_scale
@@ -123,13 +127,6 @@ class SegmentRun:
         """Record an event of this segment."""
         self.run.emit(kind, t, self.segment.id, **fields)
 
-    def set_alert(self, on: bool, t: float, distance: float) -> None:
-        """Switch the operator alert (the backend's alarm) on or off."""
-        if on:
-            self.stats.alerts += 1
-        self.run.backend.alert(on, f"segment {self.segment.id}: keep clear")
-        self.emit("alert", t, on=on, distance=None if math.isinf(distance) else round(distance, 4))
-
     @property
     def noise_allowance(self) -> float:
         """How much closer than a detour's inflation the sensed human may seem [m]."""
@@ -137,8 +134,8 @@ class SegmentRun:
 
     @property
     def online_planning(self) -> OnlinePlanning:
-        """The online planner's settings."""
-        return self.run.online_planning
+        """The online planner's settings (this segment's budget)."""
+        return self._online
 
     def problem(self) -> Problem:
         """The robot's stop and the human as sensed now."""
@@ -185,14 +182,14 @@ class SegmentRun:
                 self.acceleration_limits,
                 seed,
                 run.step,
-                run.online_planning,
+                self._online,
             )
             work = Work(detour.work.checks + scan, detour.work.gridpoints)
         except AroundFailed as exc:
             reason = str(exc)
             work = Work(exc.work.checks + scan, exc.work.gridpoints)
         run.diagnostics.planning.append((kind, detour is not None, time.perf_counter() - began))
-        run.planned_cycles.append(run.cycle)
+        run.diagnostics.planned_cycles.append(run.cycle)
         latency = run.planning_latency(work)
         return Attempt(kind, trigger, t, detour, reason, work, latency, problem)
 
@@ -271,6 +268,8 @@ class SegmentRun:
             return
         if self.controllers[active].committed:  # following its own detour: let it finish
             return
+        if self.controllers[active].blocked and not self.controllers[best].reacts:
+            return  # held for an obstacle: resume by the holding controller's own rule
         current = self.costs[active]
         if self.costs[best] >= current - (SWITCH_MARGIN * abs(current) + 0.01):
             return
@@ -328,3 +327,59 @@ class SegmentRun:
     def finish(self, t: float) -> None:
         """Terminate the active controller at the segment's end."""
         self.controllers[self.active_name].terminate(t)
+
+    def summary(self, start: float, end: float) -> SegmentSummary:
+        """What summary.json reports of this segment, which ran from ``start`` to ``end`` [s]."""
+        s = self.stats
+        ref = self.segment
+        return SegmentSummary(
+            id=ref.id,
+            index=ref.index,
+            kind=ref.kind,
+            behavior=self.behavior.kind,
+            reaction_distance=self.distances.reaction,
+            inflation_radius=self.distances.inflation,
+            stop_distance=round(stop_distance(self.behavior), 4),
+            start=round(start, 4),
+            end=round(end, 4),
+            duration=round(end - start, 4),
+            nominal_duration=ref.nominal_duration,
+            stops=s.stops,
+            stopped_time=round(s.stopped_time, 4),
+            delay=round(s.delay, 4),
+            switches=[Switch.model_validate(w) for w in s.switches],
+            controllers_used=list(s.used),
+            min_separation=None if math.isinf(s.min_separation) else round(s.min_separation, 4),
+            alerts=s.alerts,
+            replans=s.replans,
+            reconnects=s.reconnects,
+            failed_plans=s.failed_plans,
+            planning_time=round(s.planning_time, 4),
+            replan_budget=self._online.budget,
+        )
+
+
+def stop_distance(behavior: BehaviorRef) -> float:
+    """The separation at which a segment with this behaviour stops for an obstacle [m].
+
+    Stop and go stops at the reaction distance t. When the cheapest controller with nobody
+    near does not react to obstacles (``alert``, in robot_trajectory_non_restrictive), the
+    robot keeps moving until the switching logic hands over to stop and go, at the separation
+    where stop and go becomes cheaper by the switching margin — or at t, if that is farther.
+    """
+    t = behavior.reaction_distance
+    costs = behavior.costs
+    if "stop_and_go" not in costs:
+        return 0.0
+    first = min(behavior.controllers, key=lambda name: costs[name].base)
+    if CONTROLLERS.get(first).reacts or first == "stop_and_go":
+        return t
+    a, s = costs[first], costs["stop_and_go"]
+    # a.base + a.dist/d, less the margin, must drop below s.base + s.dist/d
+    slope = (1.0 - SWITCH_MARGIN) * a.dist - s.dist
+    gap = s.base + 0.01 - (1.0 - SWITCH_MARGIN) * a.base
+    if slope <= 0.0:
+        return 0.0  # stop and go never becomes cheaper: the segment does not stop
+    if gap <= 0.0:
+        return t
+    return min(t, slope / gap)

@@ -93,26 +93,30 @@ def check_files(loaded: LoadedTask) -> list[Diagnostic]:
 
 
 def check_behaviors(loaded: LoadedTask) -> list[Diagnostic]:
-    """A wait takes human_contact; human_contact supervises only waits."""
+    """A wait takes a behaviour for waits (human_contact), which supervises only waits."""
+    from paci_cli.behaviors import BEHAVIORS
+
     out: list[Diagnostic] = []
+    for_waits = [e.kind for e in BEHAVIORS if e.value.for_waits]
     for i, segment in enumerate(loaded.task.segments):
         is_wait = isinstance(segment.plan, tool_operation.Spec) and segment.plan.action == "wait"
         kind = segment.behavior.kind
-        if is_wait and kind != "human_contact":
+        waits_only = type(segment.behavior).for_waits
+        if is_wait and not waits_only:
             out.append(
                 loaded.diagnostic(
                     ("segments", i, "behavior"),
                     "behavior-technique",
-                    f"a wait is supervised by human_contact, not {kind}",
-                    "write `behavior: human_contact` (the operator may touch the still robot)",
+                    f"a wait is supervised by {' or '.join(for_waits)}, not {kind}",
+                    f"write `behavior: {for_waits[0]}` (the operator may touch the still robot)",
                 )
             )
-        if kind == "human_contact" and not is_wait:
+        if waits_only and not is_wait:
             out.append(
                 loaded.diagnostic(
                     ("segments", i, "behavior"),
                     "behavior-technique",
-                    f"human_contact allows contact, so it supervises only waits, not "
+                    f"{kind} allows contact, so it supervises only waits, not "
                     f"{_what(segment.plan)}",
                     "use limited_time_stop or a robot_trajectory behaviour for moving segments",
                 )
@@ -132,7 +136,7 @@ def check_distances(loaded: LoadedTask) -> list[Diagnostic]:
     defaults = loaded.task.defaults
     for i, segment in enumerate(loaded.task.segments):
         behavior = segment.behavior
-        if behavior.kind == "human_contact":
+        if type(behavior).for_waits:
             continue
         d = behavior.distances(
             defaults.reaction_distance,

@@ -93,6 +93,8 @@ class Defaults(StrictModel):
     planning_budget: PlanningBudget = 20_000
     """Validity checks a planner may spend on one motion [-]: planners stop on work, so the
     same task and seed give the same plan on any machine."""
+    replan_budget: PlanningBudget = 2_000
+    """Validity checks one online replan/reconnect attempt may spend [-]."""
     planning_time: PositiveFloat = 60.0
     """Wall-clock guard of one planner call [s]: a planner still running then fails the
     compile with an error (it never shortens a search silently)."""

@@ -179,7 +179,7 @@ def execute(job: Job) -> dict[str, Any]:
     result = simulate(at_point(base, job.values), robot, trace, sensing, options)
     if result.status == "interrupted":  # Ctrl-C inside the run: not a finished execution
         raise KeyboardInterrupt
-    segments = result.summary["segments"]
+    segments = result.summary.model_dump(by_alias=True)["segments"]
     separations = [s["min_separation"] for s in segments if s["min_separation"] is not None]
     row: dict[str, Any] = {
         "point": job.point,

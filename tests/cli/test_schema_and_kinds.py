@@ -2,9 +2,10 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from typer.testing import CliRunner
 
-from paci_cli.api import list_kinds, task_schema
+from paci_cli.api import file_schemas, list_kinds
 from paci_cli.behaviors import BEHAVIORS
 from paci_cli.cli.app import app
 from paci_cli.controllers import CONTROLLERS
@@ -14,9 +15,10 @@ from tests.conftest import ROOT
 runner = CliRunner()
 
 
-def test_committed_schema_is_current():
-    committed = json.loads((ROOT / "schemas" / "task.schema.json").read_text())
-    assert committed == json.loads(json.dumps(task_schema())), "run: make schemas"
+@pytest.mark.parametrize("name", sorted(file_schemas()))
+def test_committed_schemas_are_current(name):
+    committed = json.loads((ROOT / "schemas" / name).read_text())
+    assert committed == json.loads(json.dumps(file_schemas()[name])), "run: make schemas"
 
 
 def test_schema_command_writes_the_schema(tmp_path):

@@ -67,5 +67,10 @@ def example_plan():
     return plan, robot_for_plan(plan, str(out))
 
 
+def segments(result):
+    """The run's segment summaries as summary.json has them (dicts)."""
+    return result.summary.model_dump(mode="json", by_alias=True)["segments"]
+
+
 def segment(result, segment_id):
-    return next(s for s in result.summary["segments"] if s["id"] == segment_id)
+    return next(s for s in segments(result) if s["id"] == segment_id)

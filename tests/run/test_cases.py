@@ -7,7 +7,7 @@ import pytest
 
 from paci_cli.human.synth import Obstruction
 from paci_cli.run.loop import RunOptions
-from tests.run.helpers import run_case, segment
+from tests.run.helpers import run_case, segment, segments
 
 SEG5 = "transfer-A-C"
 SHORT = Obstruction(SEG5, at=0.5, start=0.5, duration=2.5)
@@ -35,7 +35,7 @@ def cases(plan_a, robot_a, tmp_path_factory):
 def test_case_1_never_stops(cases):
     result = cases[1]
     assert result.status == "completed"
-    assert all(s["stops"] == 0 and not s["switches"] for s in result.summary["segments"])
+    assert all(s["stops"] == 0 and not s["switches"] for s in segments(result))
     assert segment(result, SEG5)["duration"] == pytest.approx(
         segment(result, SEG5)["nominal_duration"], abs=0.02
     )
@@ -58,8 +58,8 @@ def test_case_3_goes_around_and_beats_waiting(cases):
 
 
 def test_the_three_cases_agree_before_segment_5_and_run_parallel_after(cases):
-    ends = {k: [s["end"] for s in cases[k].summary["segments"]] for k in (1, 2, 3)}
-    index = [s["id"] for s in cases[1].summary["segments"]].index(SEG5)
+    ends = {k: [s["end"] for s in segments(cases[k])] for k in (1, 2, 3)}
+    index = [s["id"] for s in segments(cases[1])].index(SEG5)
     for k in (2, 3):
         assert ends[k][:index] == ends[1][:index]
         shift = ends[k][index] - ends[1][index]

@@ -126,6 +126,8 @@ def test_a_stale_part_ends_the_run_in_fail_safe_within_stale_after(plan_a, robot
 class NaNSensor:
     """A scripted sensor double whose readings turn invalid (NaN) at ``when``."""
 
+    noise = 0.0
+
     def __init__(self, when: float):
         self.when = when
 
@@ -207,4 +209,4 @@ def test_an_internal_error_ends_the_run_in_fail_safe(tmp_path):
         RunOptions(confirm_after=2.0),
     )
     assert result.status == "failsafe" and result.exit_code == 4
-    assert "internal error: RuntimeError: link lost" in result.summary["reason"]
+    assert "internal error: RuntimeError: link lost" in result.summary.reason

@@ -1,0 +1,86 @@
+"""What the segments and controllers of one run share: robot, scene, limits, settings, events."""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+from typing import Any
+
+from paci_cli.backends.base import RobotBackend
+from paci_cli.human.sensor import SensorReading
+from paci_cli.kin.collision import CapsuleSet, ObstacleShape
+from paci_cli.kin.robot import FloatArray, RobotModel
+from paci_cli.run.latency import LatencyModel
+from paci_cli.run.replanning import OnlinePlanning, Work
+
+
+@dataclass
+class RunDiagnostics:
+    """Wall-clock measurements of a run (benchmarks, ``--verbose``): never in its results.
+
+    Attributes:
+        planning: (kind, succeeded, wall time [s]) of every online planning attempt.
+        cycle_times: wall time of every control cycle [s].
+        planned_cycles: indices of the cycles in which an online plan was computed.
+    """
+
+    planning: list[tuple[str, bool, float]] = field(default_factory=list)
+    cycle_times: list[float] = field(default_factory=list)
+    planned_cycles: list[int] = field(default_factory=list)
+
+
+@dataclass
+class RunContext:
+    """What the segments and controllers share during a run.
+
+    Attributes:
+        robot, static: the robot model and the scene's obstacles.
+        backend: where the commands go.
+        velocity_limits, acceleration_limits: the robot's [rad/s], [rad/s²].
+        step: control period [s]. seed: of the online planners.
+        online_planning: the online planner's settings; planning_budget: ``--planning-budget``
+            (``None``: each segment's own).
+        reading: the latest sensor reading. latency_model: simulated planning durations.
+        noise_allowance: how much closer than a detour's inflation the sensed human may seem
+            before it counts as a virtual collision [m] (the sensor noise moves capsule ends).
+        emit: where events go (the loop's observers).
+    """
+
+    robot: RobotModel
+    static: list[ObstacleShape]
+    backend: RobotBackend
+    velocity_limits: FloatArray
+    acceleration_limits: FloatArray
+    step: float
+    seed: int
+    online_planning: OnlinePlanning
+    planning_budget: int | None
+    reading: SensorReading
+    latency_model: LatencyModel = field(default_factory=LatencyModel)
+    noise_allowance: float = 0.005
+    diagnostics: RunDiagnostics = field(default_factory=RunDiagnostics)
+    detours: list[tuple[str, CapsuleSet, float, FloatArray]] = field(default_factory=list)
+    """(segment id, capsules sensed at planning, inflation kept [m], new path q) per detour."""
+    cycle: int = 0
+    events: list[dict[str, Any]] = field(default_factory=list)
+    listeners: list[Any] = field(default_factory=list)
+    """Observers with an ``event(record)`` method, told of every event as it happens."""
+
+    def emit(self, kind: str, t: float, segment: str, **fields: Any) -> None:
+        """Record an event: ``{time, segment, type, ...}``."""
+        record = {"time": round(t, 4), "segment": segment, "type": kind, **fields}
+        self.events.append(record)
+        for listener in self.listeners:
+            listener.event(record)
+
+    def planning_latency(self, work: Work) -> float:
+        """Simulated duration of an online planning attempt that did ``work`` [s]."""
+        fixed = self.online_planning.latency
+        if fixed is not None:
+            return fixed
+        return self.latency_model.latency(work.checks, work.gridpoints)
+
+    def plan_seed(self, segment: int, attempt: int) -> int:
+        """A distinct positive OMPL seed per online planning attempt."""
+        digest = hashlib.sha256(f"run:{self.seed}:{segment}:{attempt}".encode()).digest()
+        return int.from_bytes(digest[:4], "little") % 2_147_483_646 + 1
