@@ -11,7 +11,6 @@ from paci_cli.cli.boundary import boundary
 
 if TYPE_CHECKING:
     from paci_cli.human.synth import Obstruction
-    from paci_cli.run.replanning import OnlinePlanning
 
 OBSTRUCT_KEYS = ("at", "start", "duration", "approach", "speed", "distance")
 
@@ -56,27 +55,18 @@ def _obstruction(text: str, segment: str) -> Obstruction:
         raise refuse(str(exc), 1) from None
 
 
-def _planning(budget: int | None, latency: str) -> OnlinePlanning | None:
-    """The online planners' settings of ``--planning-budget`` and ``--planning-latency``."""
+def _latency(text: str) -> float | None:
+    """``--planning-latency``: ``model`` or seconds, as a located error when neither."""
     from paci_cli.errors import Diagnostic, UserError
+    from paci_cli.run.latency import parse_latency
 
-    if budget is None and latency == "model":
-        return None
-    from paci_cli.run.replanning import OnlinePlanning
-
-    seconds: float | None = None
-    if latency != "model":
-        try:
-            seconds = float(latency)
-            if not 0.0 <= seconds < float("inf"):
-                raise ValueError
-        except ValueError:
-            message = f"--planning-latency {latency!r}: expected 'model' or seconds >= 0"
-            raise UserError(
-                message, [Diagnostic("--planning-latency", 0, 0, "run-option", message)]
-            ) from None
-    default = OnlinePlanning()
-    return OnlinePlanning(budget=budget or default.budget, latency=seconds)
+    try:
+        return parse_latency(text)
+    except ValueError:
+        message = f"--planning-latency {text!r}: expected 'model' or seconds >= 0"
+        raise UserError(
+            message, [Diagnostic("--planning-latency", 0, 0, "run-option", message)]
+        ) from None
 
 
 @boundary
@@ -122,7 +112,10 @@ def sweep(
     ] = 2.0,
     planning_budget: Annotated[
         int | None,
-        typer.Option(help="Validity checks one online planning attempt may spend.", min=1),
+        typer.Option(
+            help="Validity checks per online replan/reconnect attempt (default: the plan's).",
+            min=1,
+        ),
     ] = None,
     planning_latency: Annotated[
         str,
@@ -156,7 +149,7 @@ def sweep(
     from paci_cli.sweep.separation import SeparationParameters
     from paci_cli.sweep.study import SweepOptions
 
-    planning = _planning(planning_budget, planning_latency)
+    latency = _latency(planning_latency)
     executor: Executor
     if scheduler is not None and dask_local is not None:
         message = "give --scheduler or --dask-local, not both"
@@ -177,7 +170,8 @@ def sweep(
         rate=rate,
         confirm_after=confirm_after,
         separation=SeparationParameters(human_speed=human_speed, intrusion=intrusion),
-        planning=planning,
+        planning_budget=planning_budget,
+        planning_latency=latency,
         resume=resume,
     )
     console = Console(stderr=True)

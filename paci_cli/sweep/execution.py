@@ -9,7 +9,6 @@ traces are loaded once per worker process. Every execution gives a row, whatever
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import hashlib
 import math
@@ -26,7 +25,6 @@ from paci_cli.sweep.grid import cost_overrides, distances_of
 if TYPE_CHECKING:
     from paci_cli.human.trace import HumanTrace
     from paci_cli.kin.robot import RobotModel
-    from paci_cli.run.replanning import OnlinePlanning
 
 STATUSES = ("completed", "failsafe", "timeout", "stalled", "failed")
 """Every status a row can have."""
@@ -64,7 +62,8 @@ class Scenario:
         sensor: the emulated sensor (its seed is replaced by each execution's).
         rate: control rate [Hz].
         confirm_after: the emulated operator confirms a wait this long after it starts [s].
-        planning: the online planners' settings (budget, latency model); None: the defaults.
+        planning_budget: validity checks per online planning attempt; None: the plan's.
+        planning_latency: simulated duration of an attempt [s]; None: the robot's model.
     """
 
     plan: str
@@ -74,7 +73,8 @@ class Scenario:
     sensor: SensorOptions = field(default_factory=SensorOptions)
     rate: float = 100.0
     confirm_after: float = 2.0
-    planning: OnlinePlanning | None = None
+    planning_budget: int | None = None
+    planning_latency: float | None = None
 
 
 @dataclass(frozen=True)
@@ -184,12 +184,17 @@ def prepare(scenario: Scenario) -> tuple[Plan, RobotModel, HumanTrace]:
 def execute(job: Job) -> dict[str, Any]:
     """Run one execution and return its results row (every ending gives one)."""
     from paci_cli.run.loop import RunOptions, simulate
+    from paci_cli.run.replanning import OnlinePlanning
 
     scenario = job.scenario
     base, robot, trace = prepare(scenario)
-    options = RunOptions(rate=scenario.rate, seed=job.seed, confirm_after=scenario.confirm_after)
-    if scenario.planning is not None:
-        options = dataclasses.replace(options, online_planning=scenario.planning)
+    options = RunOptions(
+        rate=scenario.rate,
+        seed=job.seed,
+        confirm_after=scenario.confirm_after,
+        online_planning=OnlinePlanning(latency=scenario.planning_latency),
+        planning_budget=scenario.planning_budget,
+    )
     head: dict[str, Any] = {
         "point": job.point,
         "repeat": job.repeat,
@@ -206,7 +211,8 @@ def execute(job: Job) -> dict[str, Any]:
         return {**head, **failed_outcome(f"{type(exc).__name__}: {exc}")}
     if result.status == "interrupted":  # Ctrl-C inside the run: not a finished execution
         raise KeyboardInterrupt
-    return {**head, **outcome(result.status, result.summary, result.events)}
+    summary = result.summary.model_dump(mode="json", by_alias=True)
+    return {**head, **outcome(result.status, summary, result.events)}
 
 
 def failed_outcome(reason: str) -> dict[str, Any]:

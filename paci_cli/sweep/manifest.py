@@ -69,9 +69,10 @@ def build(
 
 
 def _planning(scenario: Scenario) -> dict[str, Any]:
-    from paci_cli.run.replanning import OnlinePlanning
-
-    return dataclasses.asdict(scenario.planning or OnlinePlanning())
+    return {
+        "budget": scenario.planning_budget if scenario.planning_budget is not None else "plan",
+        "latency": scenario.planning_latency if scenario.planning_latency is not None else "model",
+    }
 
 
 def _text(data: dict[str, Any]) -> str:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from paci_cli.errors import Diagnostic, UserError
 from paci_cli.human.sensor import SensorOptions
@@ -29,9 +29,6 @@ from paci_cli.sweep.separation import (
     protective_distance,
     robot_motion,
 )
-
-if TYPE_CHECKING:
-    from paci_cli.run.replanning import OnlinePlanning
 
 MAX_EXECUTIONS = 200_000
 """Most executions (points × repeats) a sweep may have."""
@@ -54,7 +51,8 @@ class SweepOptions:
         rate: control rate [Hz].
         confirm_after: the emulated operator confirms a wait this long after it starts [s].
         separation: the inputs of the ISO/TS 15066 S_p.
-        planning: the online planners' settings (budget, latency); None: the defaults.
+        planning_budget: validity checks per online planning attempt; None: the plan's.
+        planning_latency: simulated duration of an attempt [s]; None: the robot's model.
         resume: keep the rows already in the folder (which must be of this very sweep).
     """
 
@@ -68,7 +66,8 @@ class SweepOptions:
     rate: float = 100.0
     confirm_after: float = 2.0
     separation: SeparationParameters = field(default_factory=SeparationParameters)
-    planning: OnlinePlanning | None = None
+    planning_budget: int | None = None
+    planning_latency: float | None = None
     resume: bool = False
 
 
@@ -156,7 +155,8 @@ def run_study(
         sensor=options.sensor,
         rate=options.rate,
         confirm_after=options.confirm_after,
-        planning=options.planning,
+        planning_budget=options.planning_budget,
+        planning_latency=options.planning_latency,
     )
     prepare(scenario)  # a bad trace or obstruction is refused here, not in a worker
     columns = ["point", "repeat", "seed", *grid.names, *OUTCOME_COLUMNS]

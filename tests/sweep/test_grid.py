@@ -141,14 +141,12 @@ def test_bad_sensor_settings_name_their_options():
     assert "sensor noise -1.0 m must be >= 0" in err.value.diagnostics[1].message
 
 
-def test_planning_settings_of_the_command_line():
-    from paci_cli.cli.sweep import _planning
+def test_planning_latency_of_the_command_line():
+    from paci_cli.cli.sweep import _latency
 
-    assert _planning(None, "model") is None
-    assert (_planning(300, "model").budget, _planning(300, "model").latency) == (300, None)
-    assert _planning(None, "0.05").latency == 0.05
+    assert _latency("model") is None and _latency("0.05") == 0.05
     with pytest.raises(UserError, match="expected 'model' or seconds >= 0"):
-        _planning(None, "-1")
+        _latency("-1")
 
 
 _PIECES = "d R t costs.replan.dist alert_distance = : , 0.1 -2 1e9 nan inf 3 0 x 1000000 0.05 ."

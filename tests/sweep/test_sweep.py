@@ -16,7 +16,6 @@ from paci_cli.api import run_sweep
 from paci_cli.errors import UserError
 from paci_cli.human.sensor import SensorOptions
 from paci_cli.human.synth import Obstruction
-from paci_cli.run.replanning import OnlinePlanning
 from paci_cli.sweep.execution import STATUSES
 from paci_cli.sweep.executors import InProcess
 from paci_cli.sweep.results import read_rows
@@ -142,7 +141,7 @@ def small(plan_file, tmp_path_factory):
         ({"sensor": SensorOptions(latency=0.1)}, "sensor"),
         ({"obstruction": Obstruction(SEGMENT, at=0.4, duration=15.0)}, "human"),
         ({"segments": (SEGMENT, "descend-C")}, "segments"),
-        ({"planning": OnlinePlanning(budget=500)}, "planning"),
+        ({"planning_budget": 500}, "planning"),
     ],
 )
 def test_resume_refuses_a_folder_of_another_sweep(plan_file, small, change, key):
