@@ -243,6 +243,42 @@ def bench_run(repeats: int) -> dict[str, object]:
     return out
 
 
+PAPER_OBSTRUCTION = {"at": 0.7, "start": 1.0, "duration": 15.0, "speed": 0.2, "distance": 0.3}
+"""The approaching forearm of ``make sweep-paper``."""
+
+
+def _rows_idle_vs_loaded(plan: Path, tmp: Path, grid: tuple[str, ...], repeats: int) -> dict:
+    """The same sweep idle and beside two CPU-burning processes: do the rows differ?"""
+    import subprocess
+
+    from paci_cli.api import run_sweep
+    from paci_cli.human.synth import Obstruction
+    from paci_cli.sweep.executors import ProcessPool
+    from paci_cli.sweep.results import read_rows
+    from paci_cli.sweep.study import SweepOptions
+
+    options = SweepOptions(
+        segments=("transfer-A-C",),
+        grid=grid,
+        repeats=repeats,
+        obstruction=Obstruction("transfer-A-C", **PAPER_OBSTRUCTION),
+    )
+    run_sweep(plan, tmp / "idle", options, ProcessPool(2))
+    burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    try:
+        run_sweep(plan, tmp / "loaded", options, ProcessPool(2))
+    finally:
+        for burner in burners:
+            burner.kill()
+            burner.wait()
+    idle, loaded = (read_rows(tmp / name / "results.csv") for name in ("idle", "loaded"))
+    differ = sum(1 for x, y in zip(idle, loaded, strict=True) if x != y)
+    same = (tmp / "idle" / "results.csv").read_bytes() == (
+        tmp / "loaded" / "results.csv"
+    ).read_bytes()
+    return {"rows": len(idle), "rows_differing": differ, "identical_bytes": same}
+
+
 def bench_sweep() -> dict[str, object]:
     import tempfile
 
@@ -254,16 +290,19 @@ def bench_sweep() -> dict[str, object]:
     tmp = Path(tempfile.mkdtemp())
     plan = tmp / "a.plan.json"
     compile_task(EXAMPLE, plan)
-    long = Obstruction("transfer-A-C", at=0.5, start=0.5, duration=15.0)
+    approach = Obstruction("transfer-A-C", **PAPER_OBSTRUCTION)
     paper = ["d=0.02:0.10:5", "R=0.05:0.25:9"]
     began = time.perf_counter()
-    run_sweep(
+    campaign = run_sweep(
         plan,
         tmp / "paper",
-        SweepOptions(segments=("transfer-A-C",), grid=tuple(paper), repeats=20, obstruction=long),
+        SweepOptions(
+            segments=("transfer-A-C",), grid=tuple(paper), repeats=20, obstruction=approach
+        ),
         ProcessPool(2),
     )
     wall = time.perf_counter() - began
+    counts = {k: sum(int(r[k]) for r in campaign.summary) for k in ("completed", "failsafe")}
     subset = ["d=0.02:0.10:5", "R=0.05:0.25:9"]
     timings = {}
     for workers, executor in ((1, InProcess()), (2, ProcessPool(2))):
@@ -272,7 +311,7 @@ def bench_sweep() -> dict[str, object]:
             plan,
             tmp / f"w{workers}",
             SweepOptions(
-                segments=("transfer-A-C",), grid=tuple(subset), repeats=2, obstruction=long
+                segments=("transfer-A-C",), grid=tuple(subset), repeats=2, obstruction=approach
             ),
             executor,
         )
@@ -281,8 +320,12 @@ def bench_sweep() -> dict[str, object]:
         "paper_campaign_900_wall_s_2_workers": wall,
         "paper_campaign_goal_s": 15.0,
         "executions_per_s": 900 / wall,
+        "paper_campaign_executions": {**counts, "other": 900 - sum(counts.values())},
         "speedup_2_over_1_workers_90_executions": timings[1] / timings[2],
         "wall_s_90_executions": timings,
+        "idle_vs_two_busy_processes_90_executions": _rows_idle_vs_loaded(
+            plan, tmp / "load", tuple(subset), 2
+        ),
     }
 
 

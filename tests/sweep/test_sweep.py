@@ -330,3 +330,19 @@ def test_the_sweep_package_never_imports_the_api():
         tree = ast.parse(module.read_text())
         imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
         assert "paci_cli.api" not in imported, module.name
+
+
+def test_a_trace_file_is_matched_by_its_bytes_on_resume(plan_file, tmp_path):
+    from tests.conftest import EXAMPLES
+
+    trace = tmp_path / "human.csv"
+    trace.write_bytes((EXAMPLES / "traces" / "case1.csv").read_bytes())
+    settings = {"grid": ("d=0.05", "R=0.05"), "repeats": 1, "obstruction": None, "human": trace}
+    result = run_sweep(plan_file, tmp_path / "out", options(**settings))
+    assert result.summary[0]["completed"] == 1
+    with pytest.raises(UserError, match="give --human or --obstruct"):
+        run_sweep(plan_file, tmp_path / "both", options(**{**settings, "obstruction": LONG}))
+    trace.write_text(trace.read_text() + "400.0,,,,,,,,,estop\n")
+    with pytest.raises(UserError) as err:
+        run_sweep(plan_file, tmp_path / "out", options(**settings, resume=True))
+    assert "made with human =" in err.value.diagnostics[0].message
