@@ -33,13 +33,14 @@ demo: $(STAMP)
 	@echo "report: out/report/index.html"
 
 ## sweep-paper: the paper's campaign (Fig. 11): five d, nine R, 20 executions of segment 5;
-## the forearm approaches the path at 0.2 m/s from 0.3 m (at a 5 Hz sensor that is 4 cm
-## between samples, so the robot sees it near its reaction distance t)
+## the forearm approaches the path at 0.2 m/s from 0.3 m, 4 cm between two 5 Hz samples, and
+## lies across it 1 s into the segment, so the robot first sees it near its reaction distance t
+## (measured: the separation at the first stop follows t up to about 0.21 m, then stays there)
 sweep-paper: $(STAMP)
 	mkdir -p out
 	$(BIN)/paci compile examples/customization_a.yaml -o out/customization_a.plan.json --quiet
 	$(BIN)/paci sweep out/customization_a.plan.json --segment transfer-A-C \
-	  --obstruct at=0.7,start=1.0,duration=15,speed=0.2,distance=0.3 \
+	  --obstruct at=0.5,start=1.0,duration=15,speed=0.2,distance=0.3 \
 	  --grid d=0.02:0.10:5 --grid R=0.05:0.25:9 --repeats 20 --seed 0 --out out/sweep-paper
 
 ## hov-example: regenerate examples/hov (traces with seeded variation, volumes from half)

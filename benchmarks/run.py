@@ -243,7 +243,7 @@ def bench_run(repeats: int) -> dict[str, object]:
     return out
 
 
-PAPER_OBSTRUCTION = {"at": 0.7, "start": 1.0, "duration": 15.0, "speed": 0.2, "distance": 0.3}
+PAPER_OBSTRUCTION = {"at": 0.5, "start": 1.0, "duration": 15.0, "speed": 0.2, "distance": 0.3}
 """The approaching forearm of ``make sweep-paper``."""
 
 
