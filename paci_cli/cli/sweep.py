@@ -84,8 +84,9 @@ def sweep(
     obstruct: Annotated[
         str | None,
         typer.Option(
-            help="Forearm across the first segment: at=F,start=S,duration=S[,approach=S]"
-            "[,speed=M/S,distance=M] (speed: a straight approach from that distance)."
+            help="Forearm across the first segment: at=F,start=S,duration=S and optionally "
+            "approach=S, speed=M/S, distance=M (with speed: a straight approach from that "
+            "distance), comma-separated."
         ),
     ] = None,
     repeats: Annotated[int, typer.Option(help="Executions per grid point.", min=1)] = 20,
