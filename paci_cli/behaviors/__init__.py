@@ -5,7 +5,25 @@ from __future__ import annotations
 from paci_cli.behaviors.base import BehaviorSpec
 from paci_cli.registry import Registry
 
-BEHAVIORS: Registry[type[BehaviorSpec]] = Registry("behavior")
+
+def _accept(name: str, value: type[BehaviorSpec]) -> str | None:
+    from paci_cli.controllers import CONTROLLERS
+
+    if not (isinstance(value, type) and issubclass(value, BehaviorSpec)):
+        return f"{value!r} is not a paci_cli.behaviors.base.BehaviorSpec"
+    if value.kind_name() != name:
+        return (
+            f"the entry point is named {name!r} but the behaviour's kind is {value.kind_name()!r}"
+        )
+    unknown = [c for c in value.controllers if c not in CONTROLLERS]
+    if unknown:
+        return f"behaviour {name!r} uses unknown controller(s): {', '.join(unknown)}"
+    if set(value.default_costs) != set(value.controllers):
+        return f"behaviour {name!r} needs a default cost for each of its controllers"
+    return None
+
+
+BEHAVIORS: Registry[type[BehaviorSpec]] = Registry("behavior", "paci.behaviors", _accept)
 
 
 def _register_builtins() -> None:

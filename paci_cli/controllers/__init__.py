@@ -9,7 +9,16 @@ from __future__ import annotations
 from paci_cli.controllers.base import Controller
 from paci_cli.registry import Registry
 
-CONTROLLERS: Registry[type[Controller]] = Registry("controller")
+
+def _accept(name: str, value: type[Controller]) -> str | None:
+    if not (isinstance(value, type) and issubclass(value, Controller)):
+        return f"{value!r} is not a paci_cli.controllers.base.Controller"
+    if value.kind != name:
+        return f"the entry point is named {name!r} but the controller's kind is {value.kind!r}"
+    return None
+
+
+CONTROLLERS: Registry[type[Controller]] = Registry("controller", "paci.controllers", _accept)
 
 
 def _register_builtins() -> None:
