@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 EXAMPLES := examples/customization_a.yaml examples/customization_b.yaml
 
-.PHONY: demo test lint typecheck unit bench schemas goldens traces sweep-paper hov-example lock clean
+.PHONY: demo test lint typecheck unit bench schemas goldens traces sweep-paper hov-example paper lock clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -39,6 +39,10 @@ sweep-paper: $(STAMP)
 	$(BIN)/paci sweep out/customization_a.plan.json --segment transfer-A-C \
 	  --obstruct at=0.5,start=0.5,duration=15 --grid d=0.02:0.10:5 --grid R=0.05:0.25:9 \
 	  --repeats 20 --seed 0 --out out/sweep-paper
+
+## paper: the case study's numbers as docs/paper.md sets them beside the paper's (JSON)
+paper: $(STAMP)
+	$(BIN)/python tools/paper_numbers.py
 
 ## hov-example: regenerate examples/hov (traces with seeded variation, volumes from half)
 hov-example: $(STAMP)
