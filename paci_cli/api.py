@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from paci_cli.errors import Diagnostic, TaskFileError, UserError, sort_diagnostics
+from paci_cli.errors import Diagnostic, TaskFileError, sort_diagnostics
 from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
