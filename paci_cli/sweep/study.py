@@ -140,12 +140,9 @@ def run_study(
     speed, stop_time = robot_motion(part, robot)
     sp = protective_distance(options.separation, speed, stop_time, options.sensor, options.rate)
     base = part.segments[0].behavior.distances
+    reactions = [distances_of(values, base, grid).reaction for values in points]
     extra = {
-        index: {
-            "t": round(distances_of(values, base, grid).reaction, 6),
-            **margin_columns(distances_of(values, base, grid).reaction, sp),
-        }
-        for index, values in enumerate(points)
+        index: {"t": round(t, 6), **margin_columns(t, sp)} for index, t in enumerate(reactions)
     }
     scenario = Scenario(
         plan=str(plan_path.resolve()),
