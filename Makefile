@@ -65,7 +65,7 @@ typecheck: $(STAMP)
 	$(BIN)/mypy
 
 unit: $(STAMP)
-	$(BIN)/pytest
+	$(BIN)/pytest --cov=paci_cli --cov-report=term:skip-covered
 
 ## bench: run the benchmarks, write benchmarks/results.json
 bench: $(STAMP)

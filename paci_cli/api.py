@@ -183,13 +183,15 @@ def robot_for_plan(plan: Plan, display: str) -> Any:
 
 def run_plan_files(
     plan_path: Path,
-    trace_path: Path,
+    trace_path: Path | None,
     out: Path | None,
     options: Any = None,
     sensor_options: Any = None,
     on_cycle: Any = None,
 ) -> Any:
     """Run a plan file against a trace file; write the run directory ``out`` when given.
+
+    Without a trace (``trace_path`` ``None``) the cell is empty: no person is sensed.
 
     Returns:
         The :class:`paci_cli.run.loop.RunResult`.
@@ -204,7 +206,12 @@ def run_plan_files(
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
-    trace = load_trace(trace_path, str(trace_path))
+    if trace_path is None:
+        from paci_cli.human.trace import HumanTrace
+
+        trace = HumanTrace(parts={}, events=[], duration=0.0, source="")
+    else:
+        trace = load_trace(trace_path, str(trace_path))
     recorder = RunRecorder(out, robot.joint_names) if out is not None else None
     return simulate(
         plan, robot, trace, sensor_options or SensorOptions(), options, recorder, on_cycle
@@ -394,6 +401,8 @@ def make_report(
     if len(set(names)) != len(names):  # runs of the same folder name in different places
         for k, d in enumerate(data):
             d.name = f"{k + 1}-{d.name}"
+    if segment is not None:
+        figures.check_segment(data, segment)  # before anything is written
     out.mkdir(parents=True, exist_ok=True)
     images = [figures.cumulative_time(data, out / "cumulative_time.png")]
     chosen = segment or figures.busiest_segment(data)
@@ -409,7 +418,7 @@ def make_report(
         robot = robot_for_plan(plan, str(plan_path))
         for d in data:
             replays.append(replay_html(d, plan, robot, out / f"replay_{d.name}.html"))
-    page = index_html(data, images, replays, out / "index.html")
+    page = index_html(data, images, replays, out / "index.html", chosen)
     return [*images, *replays, page]
 
 

@@ -63,6 +63,7 @@ CODES: dict[str, str] = {
     "run-option": "a run option that does not fit the plan (segment, behaviour, rate)",
     "edo": "the e.DO refused, failed or did not answer a command (the stream stopped)",
     "sweep-grid": "a sweep grid, segment choice or grid point that cannot be run (d = t - R <= 0)",
+    "angle-units": "angles that look written in the other unit (radians in a degrees file)",
 }
 
 

@@ -7,7 +7,7 @@ from typing import ClassVar, Literal
 from paci_cli.behaviors.base import BehaviorSpec, Cost
 
 
-class Spec(BehaviorSpec):
+class HumanContactBehavior(BehaviorSpec, title="behavior: human_contact"):
     """Allowed contact during a wait: the distance threshold is off until the confirmation."""
 
     kind: Literal["human_contact"]
@@ -15,3 +15,7 @@ class Spec(BehaviorSpec):
     default_costs: ClassVar[dict[str, Cost]] = {
         "allowed_contact": Cost(base=0.0, dist=0.0, delay=0.0),
     }
+
+
+Spec = HumanContactBehavior
+"""The name the registry looks the model up by."""

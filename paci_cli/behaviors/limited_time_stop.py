@@ -7,7 +7,7 @@ from typing import ClassVar, Literal
 from paci_cli.behaviors.base import BehaviorSpec, Cost
 
 
-class Spec(BehaviorSpec):
+class LimitedTimeStopBehavior(BehaviorSpec, title="behavior: limited_time_stop"):
     """Stop and go until the delay makes replanning or reconnecting cheaper, then go around."""
 
     kind: Literal["limited_time_stop"]
@@ -17,3 +17,7 @@ class Spec(BehaviorSpec):
         "reconnect": Cost(base=3.0, dist=0.15, delay=0.0),
         "replan": Cost(base=3.5, dist=0.15, delay=0.0),
     }
+
+
+Spec = LimitedTimeStopBehavior
+"""The name the registry looks the model up by."""

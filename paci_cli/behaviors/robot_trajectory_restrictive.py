@@ -7,7 +7,9 @@ from typing import ClassVar, Literal
 from paci_cli.behaviors.base import BehaviorSpec, Cost
 
 
-class Spec(BehaviorSpec):
+class RobotTrajectoryRestrictiveBehavior(
+    BehaviorSpec, title="behavior: robot_trajectory_restrictive"
+):
     """Alert only, the trajectory is never modified; an emergency ends the run in fail-safe."""
 
     kind: Literal["robot_trajectory_restrictive"]
@@ -15,3 +17,7 @@ class Spec(BehaviorSpec):
     default_costs: ClassVar[dict[str, Cost]] = {
         "alert": Cost(base=0.0, dist=0.05, delay=0.0),
     }
+
+
+Spec = RobotTrajectoryRestrictiveBehavior
+"""The name the registry looks the model up by."""

@@ -7,7 +7,7 @@ from typing import ClassVar, Literal
 from paci_cli.behaviors.base import BehaviorSpec, Cost
 
 
-class Spec(BehaviorSpec):
+class UnlimitedTimeStopBehavior(BehaviorSpec, title="behavior: unlimited_time_stop"):
     """Stop and go only: the robot waits for the path to clear, however long it takes."""
 
     kind: Literal["unlimited_time_stop"]
@@ -15,3 +15,7 @@ class Spec(BehaviorSpec):
     default_costs: ClassVar[dict[str, Cost]] = {
         "stop_and_go": Cost(base=0.0, dist=0.05, delay=0.0),
     }
+
+
+Spec = UnlimitedTimeStopBehavior
+"""The name the registry looks the model up by."""

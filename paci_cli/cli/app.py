@@ -20,12 +20,14 @@ from paci_cli.cli import (
     trace,
     validate,
 )
+from paci_cli.cli.helpstyle import PaciGroup
 
 app = typer.Typer(
     name="paci",
     help="Reactive behaviour intelligence for collaborative robot cells (PACI).",
     no_args_is_help=True,
-    add_completion=False,
+    cls=PaciGroup,
+    rich_markup_mode=None,
     pretty_exceptions_enable=False,
 )
 

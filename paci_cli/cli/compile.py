@@ -10,10 +10,30 @@ import typer
 from paci_cli.cli.boundary import boundary
 
 
+def default_plan_path(task: Path) -> Path:
+    """Where a task's plan goes by default: beside it, ``cell.yaml`` → ``cell.plan.json``.
+
+    A ``.task`` before the extension goes too (``cell.task.yaml`` → ``cell.plan.json``).
+    """
+    stem = task.name
+    for suffix in (".yaml", ".yml"):
+        stem = stem.removesuffix(suffix)
+    stem = stem.removesuffix(".task") or stem
+    return task.with_name(f"{stem}.plan.json")
+
+
 @boundary
 def compile(
     task: Annotated[Path, typer.Argument(help="The task file.", show_default=False)],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Where to write the plan (JSON).")],
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Where to write the plan (JSON); by default beside the task: TASK.plan.json.",
+            show_default=False,
+        ),
+    ] = None,
     seed: Annotated[
         int, typer.Option(help="Seed of the planners (same seed, same plan).", min=0)
     ] = 1,
@@ -29,6 +49,8 @@ def compile(
     from paci_cli.api import compile_task
     from paci_cli.cli.render import print_plan_table
 
+    if out is None:
+        out = default_plan_path(task)
     console = Console(stderr=True)
     if quiet or not console.is_terminal:
         plan = compile_task(task, out, seed=seed, step=step, display=str(task))

@@ -10,14 +10,17 @@ import typer
 from paci_cli.cli.boundary import boundary
 
 app = typer.Typer(
-    help="Human occupancy volumes (after Pellegrinelli et al. 2016).", no_args_is_help=True
+    help="Human occupancy volumes (Pellegrinelli 2016): build, show and check them.",
+    no_args_is_help=True,
 )
 
 
 @app.command()
 @boundary
 def build(
-    traces: Annotated[list[Path], typer.Argument(help="Recorded traces.", show_default=False)],
+    traces: Annotated[
+        list[Path], typer.Argument(help="Recorded traces.", show_default=False, metavar="TRACE")
+    ],
     out: Annotated[Path, typer.Option("--out", "-o", help="Occupancy file to write (YAML).")],
     voxel: Annotated[float, typer.Option(help="Voxel edge [m].", min=0.005, max=0.5)] = 0.04,
     thresholds: Annotated[

@@ -24,8 +24,10 @@ def kinds(
         return
     from rich.console import Console
     from rich.table import Table
+    from rich.text import Text
 
     table = Table("family", "kind", "description")
-    for info in infos:
-        table.add_row(info.family, info.kind, info.doc)
+    table.columns[1].no_wrap = True  # a kind name is what users copy: never cut it
+    for info in infos:  # Text, not markup: "[m]" in a description is a unit, not a style
+        table.add_row(info.family, info.kind, Text(info.doc))
     Console().print(table)

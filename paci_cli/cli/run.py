@@ -23,8 +23,13 @@ def _behaviors(values: list[str]) -> dict[str, str]:
 @boundary
 def run(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
-    human: Annotated[Path, typer.Option("--human", help="Human trace (CSV).", show_default=False)],
     out: Annotated[Path, typer.Option("--out", "-o", help="Run directory to write.")],
+    human: Annotated[
+        Path | None,
+        typer.Option(
+            "--human", help="Human trace (CSV); without it the cell is empty.", show_default=False
+        ),
+    ] = None,
     rate: Annotated[float, typer.Option(help="Control rate [Hz].", min=1, max=10000)] = 100.0,
     sensor_rate: Annotated[float, typer.Option(help="Sensor rate [Hz].", min=0.1)] = 5.0,
     sensor_noise: Annotated[float, typer.Option(help="Uniform noise ± [m].", min=0)] = 0.01,
@@ -52,7 +57,7 @@ def run(
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
 ) -> None:
-    """Execute a plan against a human trace; write summary.json, events.jsonl, telemetry.csv."""
+    """Execute a plan against a human trace (or an empty cell); write the run directory."""
     from paci_cli.api import run_plan_files
     from paci_cli.backends import BACKENDS
     from paci_cli.cli.render import print_run_table

@@ -22,7 +22,10 @@ class Format(StrEnum):
 
 @boundary
 def validate(
-    files: Annotated[list[Path], typer.Argument(help="Task files to check.", show_default=False)],
+    files: Annotated[
+        list[Path],
+        typer.Argument(help="Task files to check.", show_default=False, metavar="TASK"),
+    ],
     output_format: Annotated[
         Format, typer.Option("--format", "-f", help="text, json, or github (CI annotations).")
     ] = Format.text,
@@ -36,10 +39,22 @@ def validate(
     table: Annotated[
         bool, typer.Option("--table", help="Print the segment table of each valid file.")
     ] = False,
+    only_tasks: Annotated[
+        bool,
+        typer.Option(
+            "--only-tasks",
+            help="Skip YAML files that are not task files (no top-level segments or extends).",
+        ),
+    ] = False,
 ) -> None:
     """Check task files and report every problem with its file, line and column."""
     from paci_cli.api import validate_task_file
     from paci_cli.errors import render_json
+
+    if only_tasks:
+        from paci_cli.spec.detect import looks_like_task
+
+        files = [f for f in files if looks_like_task(f)]
 
     reports = [validate_task_file(f, str(f), kinematics=kinematics) for f in files]
     diagnostics = [d for r in reports for d in r.diagnostics]

@@ -1,4 +1,4 @@
-"""Run plots (matplotlib, Agg): cumulative time, controller costs, separation.
+"""Run plots (matplotlib, object API): cumulative time, controller costs, separation.
 
 Cumulative time per segment is the paper's Fig. 8, the controller costs over a segment its
 Fig. 9; the separation plot marks each segment's t and R.
@@ -65,23 +65,26 @@ def _floats(values: list[str]) -> list[float]:
 
 
 def _figure(width: float = 7.5, height: float = 4.2) -> Any:
-    import matplotlib
+    """A figure and its axes [in]; matplotlib's object API, so no global backend switch."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    fig = Figure(figsize=(width, height), dpi=110)
+    FigureCanvasAgg(fig)
+    return fig, fig.add_subplot()
 
-    return plt.subplots(figsize=(width, height), dpi=110)
+
+def _legend(ax: Any) -> None:
+    """The legend beside the axes, where it hides no data."""
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
 
 
 def _save(fig: Any, out: Path) -> Path:
-    import matplotlib.pyplot as plt
-
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.name}.tmp")
     fig.tight_layout()
     fig.savefig(tmp, format="png")
     tmp.replace(out)
-    plt.close(fig)
     return out
 
 
@@ -100,7 +103,7 @@ def cumulative_time(runs: list[RunData], out: Path) -> Path:
     ax.set_ylabel("cumulative execution time [s]")
     ax.set_xticks(range(1, len(ids) + 1))
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    _legend(ax)
     ax.set_title("cumulative execution time per segment", fontsize=10)
     return _save(fig, out)
 
@@ -135,7 +138,7 @@ def controller_costs(run: RunData, segment: str, out: Path) -> Path:
     )
     ax.set_ylim(0, min(float(top) * 1.1 + 0.1, 10.0))
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    _legend(ax)
     ax.set_title(f"{run.name}: controller costs over {segment}", fontsize=10)
     return _save(fig, out)
 
@@ -144,12 +147,15 @@ def separation(run: RunData, out: Path) -> Path:
     """Separation over time, with each segment's reaction distance t and inflation R."""
     fig, ax = _figure(8.5, 4.0)
     t = _floats(run.telemetry.get("time", []))
-    ax.plot(t, _floats(run.telemetry.get("separation", [])), linewidth=1, label="separation")
+    distance = _floats(run.telemetry.get("separation", []))
+    ax.plot(t, distance, linewidth=1, label="separation")
+    levels = [0.0]
     first = True
     for s in run.summary["segments"]:
         if s.get("behavior") == "human_contact":
             continue
         label_t, label_r = ("t", "R") if first else (None, None)
+        levels += [s["reaction_distance"], s["inflation_radius"]]
         ax.hlines(s["reaction_distance"], s["start"], s["end"], colors="tab:orange", label=label_t)
         ax.hlines(
             s["inflation_radius"],
@@ -160,13 +166,19 @@ def separation(run: RunData, out: Path) -> Path:
             label=label_r,
         )
         first = False
-    ax.set_ylim(0, 0.6)
+    ax.set_ylim(0, separation_top(distance, levels))
     ax.set_xlabel("time [s]")
     ax.set_ylabel("minimum robot-human separation [m]")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="upper right")
+    _legend(ax)
     ax.set_title(f"{run.name}: separation over time", fontsize=10)
     return _save(fig, out)
+
+
+def separation_top(distances: list[float], levels: list[float]) -> float:
+    """Top of the separation axis [m]: above every sample and every t and R, none clipped."""
+    finite = [d for d in [*distances, *levels] if math.isfinite(d)]
+    return 1.08 * max(finite) if finite and max(finite) > 0 else 1.0
 
 
 def busiest_segment(runs: list[RunData]) -> str:
@@ -178,3 +190,20 @@ def busiest_segment(runs: list[RunData]) -> str:
     if not score:
         return ""
     return max(score, key=lambda k: score[k])
+
+
+def check_segment(runs: list[RunData], segment: str) -> None:
+    """Refuse a ``--segment`` that none of the runs has, with the closest id as a hint.
+
+    Raises:
+        UserError: no run has the segment.
+    """
+    ids = list(dict.fromkeys(s["id"] for run in runs for s in run.summary["segments"]))
+    if segment in ids:
+        return
+    from paci_cli.registry import did_you_mean
+
+    close = did_you_mean(segment, ids)
+    hint = f"did you mean '{close}'?" if close else "segments: " + ", ".join(ids)
+    message = f"--segment {segment}: no run has a segment '{segment}'"
+    raise UserError(message, [Diagnostic("--segment", 0, 0, "run-option", message, hint)])

@@ -26,6 +26,7 @@ from paci_cli.human.trace import HumanTrace
 from paci_cli.kin.collision import CollisionWorld, DistanceQuery, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.plan.model import BehaviorRef, CostRef, Plan
+from paci_cli.registry import did_you_mean
 from paci_cli.run.follower import Command
 from paci_cli.run.latency import LatencyModel
 from paci_cli.run.recorder import RunRecorder
@@ -165,11 +166,20 @@ def check_overrides(plan: Plan, behaviors: dict[str, str]) -> None:
     """Refuse overrides naming unknown segments or behaviours, or unsafe combinations."""
     ids = {s.id: s for s in plan.segments}
     problems = []
+    hints: list[str | None] = []
     for segment, kind in behaviors.items():
         if segment not in ids:
             problems.append(f"--behavior {segment}={kind}: the plan has no segment '{segment}'")
+            close = did_you_mean(segment, list(ids))
+            hints.append(f"did you mean '{close}'?" if close else None)
         elif kind not in BEHAVIORS:
             problems.append(f"--behavior {segment}={kind}: no behaviour '{kind}'")
+            close = BEHAVIORS.suggest(kind)
+            hints.append(
+                f"did you mean '{close}'?"
+                if close
+                else "behaviours: " + ", ".join(BEHAVIORS.kinds())
+            )
         else:
             tool = ids[segment].tool
             wait = tool is not None and tool.action == "wait"
@@ -177,9 +187,14 @@ def check_overrides(plan: Plan, behaviors: dict[str, str]) -> None:
                 problems.append(
                     f"--behavior {segment}={kind}: waits take human_contact, and only waits do"
                 )
+                hints.append(None)
     if problems:
         raise UserError(
-            problems[0], [Diagnostic("--behavior", 0, 0, "run-option", p) for p in problems]
+            problems[0],
+            [
+                Diagnostic("--behavior", 0, 0, "run-option", p, h)
+                for p, h in zip(problems, hints, strict=True)
+            ],
         )
 
 

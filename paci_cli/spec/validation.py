@@ -10,6 +10,7 @@ from paci_cli.robots import RobotDescription
 from paci_cli.spec import checks
 from paci_cli.spec.load import LoadedTask
 from paci_cli.spec.robot import describe_robot
+from paci_cli.spec.units import check_angle_units
 
 if TYPE_CHECKING:
     from paci_cli.kin.robot import FloatArray, RobotModel
@@ -41,6 +42,7 @@ def check_task(
     problems += checks.check_files(loaded)
     problems += checks.check_behaviors(loaded)
     problems += checks.check_distances(loaded)
+    problems += check_angle_units(loaded)
     description, robot_problems = describe_robot(loaded)
     problems += robot_problems
     resolution = None

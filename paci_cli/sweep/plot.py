@@ -9,12 +9,12 @@ from typing import Any
 
 def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Path]:
     """Write ``out.png`` and ``out.svg``; points whose t is below S_p are drawn hollow."""
-    import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7.0, 4.5), dpi=120)
+    fig = Figure(figsize=(7.0, 4.5), dpi=120)  # object API: no global backend switch
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
     by_d: dict[float, list[dict[str, Any]]] = {}
     for row in summary:
         by_d.setdefault(round(float(row.get("d", math.nan)), 6), []).append(row)
@@ -51,5 +51,4 @@ def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Pat
         tmp = path.with_name(f".{path.name}.tmp")
         fig.savefig(tmp, format=path.suffix[1:])
         tmp.replace(path)
-    plt.close(fig)
     return paths

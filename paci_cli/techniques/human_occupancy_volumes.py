@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     from paci_cli.compile.job import PlannedSegment, SegmentJob
 
 
-class Spec(PlannedMotionSpec):
+class HumanOccupancyVolumesPlan(PlannedMotionSpec, title="plan: human_occupancy_volumes"):
     """Start, goal and occupancy volumes; picks the path of least expected execution time."""
 
     technique: Literal["human_occupancy_volumes"]
@@ -35,3 +35,7 @@ class Spec(PlannedMotionSpec):
         from paci_cli.compile.hov import plan_with_volumes
 
         return plan_with_volumes(self, job)
+
+
+Spec = HumanOccupancyVolumesPlan
+"""The name the registry looks the model up by."""

@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     from paci_cli.compile.job import PlannedSegment, SegmentJob
 
 
-class Spec(MotionSpec):
+class RelevantTrajectoryPlan(MotionSpec, title="plan: relevant_trajectory"):
     """Waypoints in joint or Cartesian space, followed in order (Cartesian legs: straight lines)."""
 
     technique: Literal["relevant_trajectory"]
@@ -55,3 +55,7 @@ class Spec(MotionSpec):
             pieces.append(leg[1:])
             current = leg[-1]
         return finish(job, np.concatenate(pieces), ("waypoints",))
+
+
+Spec = RelevantTrajectoryPlan
+"""The name the registry looks the model up by."""

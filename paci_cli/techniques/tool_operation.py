@@ -13,7 +13,7 @@ if TYPE_CHECKING:
     from paci_cli.compile.job import PlannedSegment, SegmentJob
 
 
-class Spec(TechniqueSpec):
+class ToolOperationPlan(TechniqueSpec, title="plan: tool_operation"):
     """Open/close the gripper to ``width`` [m], or ``wait`` for the operator's confirmation."""
 
     technique: Literal["tool_operation"]
@@ -25,7 +25,7 @@ class Spec(TechniqueSpec):
     moves: ClassVar[bool] = False
 
     @model_validator(mode="after")
-    def _width_matches_action(self) -> Spec:
+    def _width_matches_action(self) -> ToolOperationPlan:
         if self.action == "wait" and self.width is not None:
             raise PydanticCustomError("value", "a wait takes no width")
         if self.action != "wait" and self.width is None:
@@ -51,3 +51,7 @@ class Spec(TechniqueSpec):
         duration = abs(self.width - before) / gripper.speed
         tool = ToolRef(action=self.action, width_before=before, width_after=self.width)
         return PlannedSegment(hold(job.start, duration, step), job.stats, tool, self.width)
+
+
+Spec = ToolOperationPlan
+"""The name the registry looks the model up by."""

@@ -12,7 +12,7 @@ if TYPE_CHECKING:
     from paci_cli.compile.job import PlannedSegment, SegmentJob
 
 
-class Spec(PlannedMotionSpec):
+class UserDefinedPlan(PlannedMotionSpec, title="plan: user_defined"):
     """Start and goal (joints, pose or location); the path found by an OMPL planner."""
 
     technique: Literal["user_defined"]
@@ -28,3 +28,7 @@ class Spec(PlannedMotionSpec):
 
         path = free_path(job, job.start, job.targets[0], ("goal",))
         return finish(job, path, ("goal",))
+
+
+Spec = UserDefinedPlan
+"""The name the registry looks the model up by."""

@@ -74,6 +74,7 @@ def type_answer(child: pexpect.spawn, prompt: str, text: str) -> None:
     child.send("\x15" + text + "\r")
 
 
+@pytest.mark.slow
 def test_new_session_in_a_terminal_writes_the_golden_file(tmp_path: Path) -> None:
     child = spawn("new task.yaml", tmp_path)
     for prompt, text in SESSION:
@@ -92,6 +93,7 @@ def test_answers_file_takes_the_same_path_as_the_prompts(tmp_path: Path) -> None
     assert (tmp_path / "task.yaml").read_text() == GOLDEN.read_text()
 
 
+@pytest.mark.slow
 def test_ctrl_c_mid_session_leaves_no_file(tmp_path: Path) -> None:
     child = spawn("new task.yaml", tmp_path)
     stop = [prompt for prompt, _ in SESSION].index("approach: goal: offset")

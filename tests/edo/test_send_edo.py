@@ -94,6 +94,7 @@ def test_pause_and_resume_replies_are_not_completions(plan_file):
     assert len(emulator.moves) == 4
 
 
+@pytest.mark.slow
 def test_a_dropped_connection_stops_without_replaying_motion(plan_file):
     import time
 

@@ -21,6 +21,7 @@ def robot(request):
     return request.getfixturevalue(request.param)
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1))
 def test_ik_reaches_the_pose_of_any_configuration(robot, seed):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -45,6 +46,7 @@ def _run(plan, robot, tmp_path, s, **options):
     )
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(s=scenario)
 def test_commands_keep_the_joint_limits_and_stops_hold_still(tmp_path, s):
@@ -64,6 +66,7 @@ def test_commands_keep_the_joint_limits_and_stops_hold_still(tmp_path, s):
     assert np.all(np.abs(np.diff(q, axis=0))[still] <= 1e-12)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(s=scenario)
 def test_a_replanned_path_keeps_out_of_the_inflated_volume(tmp_path, s):

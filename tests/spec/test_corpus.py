@@ -33,7 +33,8 @@ def test_invalid_file_gives_exactly_its_diagnostics(name: str, monkeypatch: pyte
     assert result.stdout == expected
     for line in expected.splitlines():
         if not line.startswith("    hint:"):
-            assert ": error[" in line
+            assert ": error[" in line or ": warning[" in line
+    assert ": error[" in expected  # warnings alone never make a file invalid
 
 
 @pytest.mark.parametrize("path", VALID, ids=lambda p: p.name)

@@ -85,6 +85,7 @@ def test_a_cost_override_for_a_controller_not_in_the_behaviour_is_refused(plan_f
     )
 
 
+@pytest.mark.slow
 def test_the_pool_and_dask_give_the_rows_of_one_process(plan_file, reference, tmp_path):
     run_sweep(
         plan_file,
@@ -159,6 +160,7 @@ def _cli(plan_file, out, *extra):
     ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
 def test_an_interrupted_sweep_resumes_to_the_same_table(plan_file, reference, tmp_path, sig):
     process = subprocess.Popen(
