@@ -10,7 +10,7 @@
 # whose top level has neither `segments:` nor `extends:` (a CI workflow, this config, a
 # docker-compose file) is skipped by `--only-tasks`. Narrow it with `files:`, e.g.
 # `files: ^tasks/`; to check every selected file as a task file, without the detection,
-# set `args: []` next to such a `files:`. See docs/cli.md ("paci validate as a pre-commit hook").
+# set `args: []` next to such a `files:`. See docs/cli.md, "As a pre-commit hook".
 - id: paci-validate
   name: paci validate
   description: Check paci task files (schema, references, limits, reachability, collisions).

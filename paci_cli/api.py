@@ -562,6 +562,7 @@ def check_hov(
                     0,
                     "run-option",
                     f"the plan has no human_occupancy_volumes segment {segment!r}",
+                    _segment_hint(segment, [s.id for s in plan.segments if s.candidates]),
                 )
             ],
         )
@@ -614,3 +615,11 @@ def check_hov(
     for row in rows:
         row["best"] = row is best
     return rows
+
+
+def _segment_hint(name: str, ids: list[str]) -> str | None:
+    """``did you mean …?`` for a segment id given on the command line."""
+    from paci_cli.registry import did_you_mean
+
+    close = did_you_mean(name, ids)
+    return f"did you mean '{close}'?" if close else ("segments: " + ", ".join(ids) if ids else None)

@@ -41,7 +41,11 @@ def run(
     backend: Annotated[str, typer.Option(help="Robot backend.")] = "sim",
     behavior: Annotated[
         list[str] | None,
-        typer.Option("--behavior", help="SEGMENT=BEHAVIOR: run a segment with another behaviour."),
+        typer.Option(
+            "--behavior",
+            help="Run a segment with another behaviour (repeatable).",
+            metavar="SEGMENT=BEHAVIOR",
+        ),
     ] = None,
     max_time: Annotated[
         float | None, typer.Option(help="End the run after this simulated time [s].", min=0.1)

@@ -67,3 +67,15 @@ def test_a_misspelt_behavior_override_gets_did_you_mean(override, hint):
         check_overrides(plan, override)
     (diagnostic,) = caught.value.diagnostics
     assert diagnostic.hint.startswith(hint)
+
+
+def test_hov_check_of_a_misspelt_segment_names_the_close_one(tmp_path):
+    from paci_cli.api import check_hov, compile_task
+    from tests.conftest import EXAMPLES
+
+    plan = tmp_path / "hov.plan.json"
+    compile_task(EXAMPLES / "hov" / "task.yaml", plan)
+    with pytest.raises(UserError) as caught:
+        check_hov(plan, "transfer-a-c", [EXAMPLES / "hov" / "trace05.csv"])
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.hint == "did you mean 'transfer-A-C'?"
