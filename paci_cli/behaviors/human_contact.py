@@ -15,6 +15,7 @@ class HumanContactBehavior(BehaviorSpec, title="behavior: human_contact"):
     default_costs: ClassVar[dict[str, Cost]] = {
         "allowed_contact": Cost(base=0.0, dist=0.0, delay=0.0),
     }
+    for_waits: ClassVar[bool] = True
 
 
 Spec = HumanContactBehavior

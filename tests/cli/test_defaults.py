@@ -13,7 +13,7 @@ from paci_cli.cli.app import app
 from paci_cli.cli.compile import default_plan_path
 from paci_cli.errors import UserError
 from paci_cli.plan.io import read_plan
-from paci_cli.run.loop import check_overrides
+from paci_cli.run.overrides import check_overrides
 from tests.conftest import CORPUS
 from tests.run.helpers import example_plan, example_plan_file
 
