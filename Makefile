@@ -8,7 +8,7 @@ EXAMPLES := examples/customization_a.yaml examples/customization_b.yaml
 
 .PHONY: demo test lint typecheck unit bench schemas goldens traces sweep-paper hov-example lock clean
 
-$(STAMP): pyproject.toml constraints.txt
+$(STAMP): pyproject.toml constraints.txt paci_cli/__init__.py
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[dev]'
 	touch $(STAMP)

@@ -135,7 +135,7 @@ def check(
             "yes" if r["chosen"] else "",
             "yes" if r["best"] else "",
         )
-    Console().print(table)
+    Console(markup=False).print(table)
     chosen = next((r for r in rows if r["chosen"]), None)
     if chosen is not None:
         print(

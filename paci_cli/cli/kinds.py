@@ -30,4 +30,4 @@ def kinds(
     table.columns[1].no_wrap = True  # a kind name is what users copy: never cut it
     for info in infos:  # Text, not markup: "[m]" in a description is a unit, not a style
         table.add_row(info.family, info.kind, Text(info.doc))
-    Console().print(table)
+    Console(markup=False).print(table)

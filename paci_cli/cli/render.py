@@ -18,8 +18,8 @@ if TYPE_CHECKING:
 def _console(console: Console | None) -> Console:
     if console is not None:
         return console
-    console = Console()
-    return console if console.is_terminal else Console(width=120)
+    console = Console(markup=False)  # "[m]" in a header or a name is text, not a style
+    return console if console.is_terminal else Console(width=120, markup=False)
 
 
 def _target_text(target: object) -> str:

@@ -103,3 +103,28 @@ def test_schema_titles_are_meaningful_and_unique():
     titles = [d.get("title") for d in task_schema()["$defs"].values()]
     assert "Spec" not in titles and len(set(titles)) == len(titles), titles
     assert "behavior: limited_time_stop" in titles and "plan: user_defined" in titles
+
+
+def test_tables_keep_the_bracketed_units_of_their_headers():
+    from tests.conftest import EXAMPLES
+    from tests.run.helpers import example_plan_file
+
+    argv = ["validate", "--table", "--no-kinematics", str(EXAMPLES / "customization_a.yaml")]
+    segments = runner.invoke(app, argv).output
+    assert "t [m]" in segments and "R [m]" in segments
+    plan = runner.invoke(app, ["plan", "show", str(example_plan_file())]).output
+    assert "planning [ms]" in plan and "duration [s]" in plan
+
+
+def test_the_version_is_written_once():
+    import importlib.metadata
+    import tomllib
+
+    from paci_cli import __version__
+    from tests.conftest import ROOT
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert "version" not in project["project"] and project["project"]["dynamic"] == ["version"]
+    assert project["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "paci_cli.__version__"}
+    assert runner.invoke(app, ["--version"]).output == f"paci {__version__}\n"
+    assert importlib.metadata.version("paci") == __version__  # make re-installs when it changes
