@@ -66,6 +66,7 @@ CODES: dict[str, str] = {
     "sweep-grid": "a sweep grid, segment choice or grid point that cannot be run (d = t - R <= 0)",
     "sweep-resume": "`sweep --resume` on a folder made by another sweep (grid, seed, plan, ...)",
     "sweep-results": "a sweep's results.csv that is damaged or holds rows of another sweep",
+    "angle-units": "angles that look written in the other unit (radians in a degrees file)",
 }
 
 

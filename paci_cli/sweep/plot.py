@@ -24,9 +24,11 @@ def _value(row: dict[str, Any], key: str) -> float:
 
 def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Path]:
     """Write ``out.png`` and ``out.svg`` (atomically) and return their paths."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(7.5, 4.8), dpi=120)
+    fig = Figure(figsize=(7.5, 4.8), dpi=120)  # object API: no global backend switch
+    FigureCanvasAgg(fig)
     ax = fig.add_subplot()
     by_d: dict[float, list[dict[str, Any]]] = {}
     for row in summary:

@@ -9,6 +9,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 from paci_cli.api import run_sweep
 from paci_cli.human.synth import Obstruction
 from paci_cli.sweep.executors import DaskCluster, InProcess, ProcessPool
@@ -42,6 +44,7 @@ class CpuBurners:
             process.wait(timeout=30)
 
 
+@pytest.mark.slow
 def test_the_same_sweep_gives_the_same_bytes_on_any_executor_and_load(tmp_path):
     from tests.run.helpers import example_plan_file
 

@@ -231,6 +231,7 @@ def _cli(plan_file, out, *extra):
     ]
 
 
+@pytest.mark.slow
 def test_the_cli_reports_bad_grids_and_damaged_results_as_user_errors(
     plan_file, reference, tmp_path
 ):
@@ -256,6 +257,7 @@ def test_the_cli_reports_bad_grids_and_damaged_results_as_user_errors(
     )
 
 
+@pytest.mark.slow
 def test_sweep_takes_the_sensor_options_of_run(plan_file, tmp_path):
     done = subprocess.run(
         [
@@ -285,6 +287,7 @@ def test_sweep_takes_the_sensor_options_of_run(plan_file, tmp_path):
     assert "T_r 0.210" in done.stdout and "6 executions run" not in done.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
 def test_an_interrupted_sweep_resumes_to_the_same_table(plan_file, reference, tmp_path, sig):
     process = subprocess.Popen(
@@ -332,6 +335,7 @@ def test_the_sweep_package_never_imports_the_api():
         assert "paci_cli.api" not in imported, module.name
 
 
+@pytest.mark.slow
 def test_a_trace_file_is_matched_by_its_bytes_on_resume(plan_file, tmp_path):
     from tests.conftest import EXAMPLES
 
