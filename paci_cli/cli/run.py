@@ -91,7 +91,7 @@ def run(
     from paci_cli.backends import BACKENDS
     from paci_cli.cli.render_run import print_run_table
     from paci_cli.errors import Diagnostic, UserError
-    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.human.sensor import sensor_options
     from paci_cli.run.latency import parse_latency
     from paci_cli.run.loop import RunOptions
     from paci_cli.run.replanning import OnlinePlanning
@@ -119,13 +119,7 @@ def run(
         online_planning=OnlinePlanning(latency=parse_latency(planning_latency)),
         planning_budget=planning_budget,
     )
-    sensor = SensorOptions(
-        rate=sensor_rate,
-        noise=sensor_noise,
-        latency=sensor_latency,
-        stale_after=stale_after,
-        seed=seed,
-    )
+    sensor = sensor_options(sensor_rate, sensor_noise, sensor_latency, stale_after, seed)
     from rich.console import Console
 
     console = Console(stderr=True)
