@@ -14,6 +14,7 @@ from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.controllers import CONTROLLERS
 from paci_cli.controllers.base import Controller, Situation
 from paci_cli.plan.model import BehaviorRef, SegmentRef
+from paci_cli.kin.planning import path_length
 from paci_cli.run.detours import Attempt, Problem
 from paci_cli.run.follower import Command, Follower, Reference
 from paci_cli.run.replanning import (
@@ -218,12 +219,15 @@ class SegmentRun:
             self.stats.reconnects += 1
         else:
             self.stats.replans += 1
+        ref = detour.reference
+        around = ref.q if math.isinf(detour.rejoin_time) else ref.q[ref.t <= detour.rejoin_time]
         self.emit(
             attempt.kind,
             t,
             **fields,
             inflation=round(detour.inflation, 4),
-            duration=round(detour.reference.duration, 3),
+            duration=round(ref.duration, 3),
+            length=round(path_length(around), 4),
         )
         self.follower = Follower(detour.reference, run.acceleration_limits, self.follower.last)
         self.on_original = False

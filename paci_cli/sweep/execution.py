@@ -46,6 +46,7 @@ OUTCOME_COLUMNS = (
     "planning_time",
     "validity_checks",
     "detour_time",
+    "detour_length",
 )
 """What a row reports of its execution, after point, repeat, seed and the parameters."""
 
@@ -261,4 +262,7 @@ def outcome(status: str, summary: dict[str, Any], events: list[dict[str, Any]]) 
         "planning_time": round(sum(float(e.get("latency", 0.0)) for e in attempts), 4),
         "validity_checks": sum(int(e.get("validity_checks", 0)) for e in attempts),
         "detour_time": round(detour, 4),
+        "detour_length": round(
+            sum(float(e.get("length", 0.0)) for e in attempts if e.get("ok")), 4
+        ),
     }

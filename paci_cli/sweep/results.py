@@ -251,6 +251,7 @@ def summarize(
                 "mean_attempts": mean_of("attempts"),
                 "mean_planning_time": mean_of("planning_time"),
                 "mean_detour_time": mean_of("detour_time"),
+                "mean_detour_length": mean_of("detour_length"),
                 **{k: v for k, v in extra.get(point, {}).items() if k != "t"},
             }
         )

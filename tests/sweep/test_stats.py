@@ -52,6 +52,7 @@ def _row(point, repeat, status, time, stops=0):
         "attempts": "2",
         "planning_time": "0.2",
         "detour_time": "3.0",
+        "detour_length": "1.2",
     }
 
 
