@@ -13,8 +13,8 @@ import numpy as np
 from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.controllers import CONTROLLERS
 from paci_cli.controllers.base import Controller, Situation
-from paci_cli.plan.model import BehaviorRef, SegmentRef
 from paci_cli.kin.planning import path_length
+from paci_cli.plan.model import BehaviorRef, SegmentRef
 from paci_cli.run.detours import Attempt, Problem
 from paci_cli.run.follower import Command, Follower, Reference
 from paci_cli.run.replanning import (
