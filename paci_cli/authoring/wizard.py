@@ -1,64 +1,59 @@
-"""Guided authoring (paper §4, GUI): a task built segment by segment, each checked at once.
+"""Guided authoring (paper §4, GUI): locations, targets and segments, each checked at once.
 
-``new_task`` asks for the robot, the scene, named locations and the segments (technique, the
-fields it needs, a compatible behaviour, cost overrides); every location is checked by IK and
-every segment by ``paci validate`` as soon as it is entered. ``edit_task`` lists, adds,
-modifies, deletes and moves segments and locations; a derived task (``--as``) keeps only what
-differs from the original and ``extends`` it.
+The :class:`Wizard` walks the tables of :mod:`paci_cli.authoring.table` through an
+:class:`~paci_cli.authoring.questions.Asker`. Techniques and behaviours come from their
+registries: a technique's questions from its model (:mod:`paci_cli.authoring.fields`), the
+behaviours offered from the validator's own rule of which behaviour supervises what, the cost
+overrides from the behaviour's controllers. Every location is checked by IK and every segment by
+``paci validate`` as soon as it is entered, and asked again when it does not pass.
 """
 
 from __future__ import annotations
 
 import copy
-import math
 import os
 import tempfile
 from pathlib import Path
 from typing import Any
 
-import yaml
+from paci_cli.authoring import checks
+from paci_cli.authoring.fields import FieldQuestion, technique_questions
+from paci_cli.authoring.files import dump_task
+from paci_cli.authoring.questions import Asker, Check
+from paci_cli.authoring.table import LOCATION, SEGMENT, TARGET, Question, question
 
-from paci_cli.authoring.questions import Asker
-from paci_cli.behaviors import BEHAVIORS
-from paci_cli.spec.planners import PLANNERS
+PROBE = "check-location"
+"""Id of the probe segment a new location is checked with (never shown)."""
 
-TECHNIQUES = ["user_defined", "relevant_trajectory", "tool_operation", "human_occupancy_volumes"]
-MOTION_BEHAVIORS = [k for k in BEHAVIORS.kinds() if k != "human_contact"]
-DEFAULT_TABLE = {
-    "name": "table",
-    "kind": "box",
-    "size": [1.2, 1.0, 0.04],
-    "pose": {"xyz": [0.25, 0, -0.02]},
-}
+MAX_WAYPOINTS = 50
+"""Most waypoints the wizard asks for in one segment."""
 
 
-def _numbers(count: int) -> Any:
-    def check(answer: str) -> str | None:
-        parts = answer.replace(",", " ").split()
+def fitting_behaviors(plan: dict[str, Any]) -> list[str]:
+    """The behaviours the validator accepts over ``plan`` (every one if the plan is invalid)."""
+    import yaml
+
+    from paci_cli.behaviors import BEHAVIORS
+    from paci_cli.errors import UserError
+    from paci_cli.spec.checks import check_behaviors
+    from paci_cli.spec.load import LoadedTask, validate_task_data
+    from paci_cli.spec.yaml_loader import YamlLoadError, parse_yaml_text
+
+    out = []
+    for kind in BEHAVIORS.kinds():
+        probe = {
+            "version": 1,
+            "name": "probe",
+            "segments": [{"id": "s", "plan": plan, "behavior": kind}],
+        }
         try:
-            values = [float(p) for p in parts]
-        except ValueError:
-            return f"give {count} numbers separated by spaces"
-        if len(values) != count or not all(math.isfinite(v) for v in values):
-            return f"give {count} numbers separated by spaces"
-        return None
-
-    return check
-
-
-def _vector(text: str) -> list[float]:
-    return [float(p) for p in text.replace(",", " ").split()]
-
-
-def _number(low: float, high: float) -> Any:
-    def check(answer: str) -> str | None:
-        try:
-            value = float(answer)
-        except ValueError:
-            return "a number"
-        return None if low < value <= high else f"a number in ({low:g}, {high:g}]"
-
-    return check
+            data = parse_yaml_text(yaml.safe_dump(probe), "probe")
+            task = validate_task_data(data, "probe")
+        except (UserError, YamlLoadError):
+            return BEHAVIORS.kinds()
+        if not check_behaviors(LoadedTask(task, Path("probe"), "probe", data)):
+            out.append(kind)
+    return out or BEHAVIORS.kinds()
 
 
 class Wizard:
@@ -72,11 +67,24 @@ class Wizard:
         self.folder = folder
         self.plan = plan
         self._warned: set[str] = set()
+        self._joints: tuple[str, list[str] | str] | None = None
 
     @property
     def deg(self) -> bool:
         """Angles in degrees."""
-        return bool(self.data.get("units", {}).get("angles") == "deg")
+        units = self.data.get("units")
+        return isinstance(units, dict) and units.get("angles") == "deg"
+
+    @property
+    def unit(self) -> str:
+        """The file's angle unit."""
+        return "deg" if self.deg else "rad"
+
+    def ask(
+        self, entry: Question, check: Check | None = None, default: str = "", **fill: str
+    ) -> str:
+        """Ask the text question ``entry`` (its prompt filled with ``fill``)."""
+        return self.asker.text(entry.prompt.format(unit=self.unit, **fill), default, check)
 
     # -- checks --------------------------------------------------------------------------
     def problems(self, data: dict[str, Any], plan: bool = False) -> list[str]:
@@ -104,28 +112,46 @@ class Wizard:
                     diagnostics += exc.diagnostics
         finally:
             Path(name).unlink(missing_ok=True)
-        return [f"{d.message}" + (f" ({d.hint})" if d.hint else "") for d in diagnostics]
+        found: list[str] = []
+        for d in diagnostics:
+            text = d.message.replace(f"segment '{PROBE}' goal: ", "").replace(f"'{PROBE}'", "it")
+            text += f" ({d.hint})" if d.hint else ""
+            if text not in found:
+                found.append(text)
+        return found
 
-    # -- pieces --------------------------------------------------------------------------
+    def joint_names(self) -> list[str] | str:
+        """The robot's joint names (or why they are unknown), cached per robot block."""
+        from paci_cli.authoring.robot import joint_names
+
+        key = repr(self.data.get("robot"))
+        if self._joints is None or self._joints[0] != key:
+            self._joints = (key, joint_names(self.data.get("robot") or {}, self.folder, self.deg))
+        return self._joints[1]
+
+    # -- locations -----------------------------------------------------------------------
     def location(self) -> tuple[str, dict[str, Any]] | None:
         """Ask for one named location (empty name: no more); re-ask until it validates."""
-        locations = self.data.setdefault("scene", {}).setdefault("locations", {})
+        scene = self.data.setdefault("scene", {})
+        locations = scene.setdefault("locations", {})
         while True:
-            name = self.asker.text("location name (empty: done)")
+            name = self.ask(question(LOCATION, "location_name"), checks.identifier())
             if not name:
                 return None
-            xyz = _vector(self.asker.text(f"{name}: position x y z [m]", check=_numbers(3)))
-            unit = "deg" if self.deg else "rad"
-            rpy = _vector(
-                self.asker.text(
-                    f"{name}: orientation roll pitch yaw [{unit}]",
+            xyz = checks.vector(
+                self.ask(question(LOCATION, "position"), checks.numbers(3), name=name)
+            )
+            rpy = checks.vector(
+                self.ask(
+                    question(LOCATION, "orientation"),
+                    checks.numbers(3),
                     "0 180 0" if self.deg else "0 3.14159 0",
-                    _numbers(3),
+                    name=name,
                 )
             )
-            # The location is checked as the goal of a probe segment: reachable, free, in limits.
+            # Checked as the goal of a probe segment: reachable, free, in limits.
             probe = {
-                "id": "check-location",
+                "id": PROBE,
                 "plan": {"technique": "user_defined", "goal": {"location": name}},
                 "behavior": "limited_time_stop",
             }
@@ -139,306 +165,289 @@ class Wizard:
             if not found:
                 locations[name] = {"xyz": xyz, "rpy": rpy}
                 return name, locations[name]
-            self.asker.say(f"{name} is not usable: " + "; ".join(found))
+            self.asker.say(f"location {name} is not usable: " + "; ".join(found))
 
-    def target(self, prompt: str) -> dict[str, Any]:
-        """A goal or waypoint: a named location (optionally offset), a tool pose, or joints."""
-        names = list(self.data.get("scene", {}).get("locations", {}))
-        kinds = ["location", "pose", "joints"] if names else ["pose", "joints"]
-        kind = self.asker.choice(f"{prompt}: as", kinds, kinds[0])
-        unit = "deg" if self.deg else "rad"
+    # -- targets -------------------------------------------------------------------------
+    def target(self, prompt: str, start: bool = False, old: Any = None) -> Any:
+        """A goal, start or waypoint: a location (with an offset), a tool pose, or joints."""
+        names = list((self.data.get("scene") or {}).get("locations") or {})
+        kinds = (
+            (["previous"] if start else []) + (["location"] if names else []) + ["pose", "joints"]
+        )
+        was = next(
+            (k for k in ("location", "pose", "joints") if isinstance(old, dict) and k in old), None
+        )
+        kind = self.asker.choice(
+            question(TARGET, "as").prompt.format(prompt=prompt),
+            kinds,
+            was if was in kinds else kinds[0],
+        )
+        old = old if isinstance(old, dict) and kind in old else {}
+        if kind == "previous":
+            return "previous"
         if kind == "location":
-            name = self.asker.choice(f"{prompt}: location", names)
-            offset = _vector(
-                self.asker.text(f"{prompt}: offset dx dy dz [m]", "0 0 0", _numbers(3))
+            name = self.asker.choice(
+                question(TARGET, "location").prompt.format(prompt=prompt),
+                names,
+                old.get("location") if old.get("location") in names else None,
+            )
+            offset = checks.vector(
+                self.ask(
+                    question(TARGET, "offset"),
+                    checks.numbers(3),
+                    _spell(old.get("offset"), "0 0 0"),
+                    prompt=prompt,
+                )
             )
             return {"location": name, **({"offset": offset} if any(offset) else {})}
         if kind == "pose":
-            xyz = _vector(self.asker.text(f"{prompt}: position x y z [m]", check=_numbers(3)))
-            rpy = _vector(
-                self.asker.text(f"{prompt}: orientation roll pitch yaw [{unit}]", check=_numbers(3))
+            pose = old.get("pose") if isinstance(old.get("pose"), dict) else {}
+            xyz = checks.vector(
+                self.ask(
+                    question(TARGET, "position"),
+                    checks.numbers(3),
+                    _spell(pose.get("xyz")),
+                    prompt=prompt,
+                )
+            )
+            rpy = checks.vector(
+                self.ask(
+                    question(TARGET, "orientation"),
+                    checks.numbers(3),
+                    _spell(pose.get("rpy")),
+                    prompt=prompt,
+                )
             )
             return {"pose": {"xyz": xyz, "rpy": rpy}}
-        return {"joints": _vector(self.asker.text(f"{prompt}: joints [{unit}]", check=_numbers(6)))}
+        names_or_why = self.joint_names()
+        if isinstance(names_or_why, str):
+            check: Check = checks.numbers(None, "joint values")
+            joints = f"(robot not loaded: {names_or_why})"
+        else:
+            check = checks.numbers(len(names_or_why), "joint values, one per joint")
+            joints = " ".join(names_or_why)
+        values = self.ask(
+            question(TARGET, "joints"),
+            check,
+            _spell(old.get("joints")),
+            prompt=prompt,
+            joints=joints,
+        )
+        return {"joints": checks.vector(values)}
 
-    def segment(self, existing: dict[str, Any] | None = None) -> dict[str, Any] | None:
-        """Ask for one segment; re-ask until ``paci validate`` accepts it. None: no more."""
-        while True:
-            default_id = existing["id"] if existing else ""
-            sid = self.asker.text("segment id (empty: done)", default_id)
-            if not sid:
-                return None
-            old_text = str((existing or {}).get("description", ""))
-            description = self.asker.text(f"{sid}: description (empty: none)", old_text)
-            current = (existing or {}).get("plan", {}).get("technique")
-            technique = self.asker.choice(
-                f"{sid}: technique", TECHNIQUES, current or "user_defined"
+    # -- technique fields ----------------------------------------------------------------
+    def field(self, sid: str, fq: FieldQuestion, old: Any) -> tuple[bool, Any]:
+        """Ask one technique field; (False, None) when it is left out of the plan block."""
+        label = f"{sid}: {fq.label}"
+        if fq.kind == "target":
+            value = self.target(label, fq.start, old)
+            return (value != "previous" or fq.required), value
+        if fq.kind == "targets":
+            olds = old if isinstance(old, list) else []
+            count = int(
+                self.asker.text(
+                    f"{sid}: how many {fq.label}",
+                    str(len(olds) or 1),
+                    checks.integer(1, MAX_WAYPOINTS),
+                )
             )
-            plan: dict[str, Any] = {"technique": technique}
-            if technique in ("user_defined", "human_occupancy_volumes"):
-                plan["goal"] = self.target(f"{sid}: goal")
-                planner = self.asker.choice(f"{sid}: planner", list(PLANNERS), "RRTConnect")
-                if planner != "RRTConnect":
-                    plan["planner"] = planner
-                if technique == "human_occupancy_volumes":
-                    plan["volumes"] = self.asker.text(f"{sid}: occupancy file")
-            elif technique == "relevant_trajectory":
-                count = int(self.asker.text(f"{sid}: how many waypoints", "1", _number(0, 50)))
-                plan["waypoints"] = [self.target(f"{sid}: waypoint {k + 1}") for k in range(count)]
-                legs = self.asker.choice(f"{sid}: legs", ["auto", "joint", "cartesian"], "auto")
-                if legs != "auto":
-                    plan["interpolation"] = legs
-            else:
-                action = self.asker.choice(f"{sid}: action", ["open", "close", "wait"])
-                plan["action"] = action
-                if action != "wait":
-                    plan["width"] = (
-                        float(self.asker.text(f"{sid}: width [mm]", check=_number(0, 80))) / 1000.0
-                    )
-            if technique != "tool_operation":
-                for factor in ("velocity", "acceleration"):
-                    scale = float(
-                        self.asker.text(f"{sid}: {factor} scale (0, 1]", "1", _number(0, 1))
-                    )
-                    if scale != 1.0:
-                        plan[f"{factor}_scale"] = scale
-            if technique == "tool_operation" and plan["action"] == "wait":
-                behavior: Any = "human_contact"
-                self.asker.say(f"{sid}: a wait is supervised by human_contact")
-            else:
-                kind = self.asker.choice(f"{sid}: behaviour", MOTION_BEHAVIORS, "limited_time_stop")
-                costs = self.asker.text(f"{sid}: cost overrides, e.g. replan.base=4 (empty: none)")
-                behavior = kind
-                if costs:
-                    table: dict[str, dict[str, float]] = {}
-                    for item in costs.replace(",", " ").split():
-                        key, _, value = item.partition("=")
-                        controller, _, term = key.partition(".")
-                        table.setdefault(controller, {})[term] = float(value)
-                    behavior = {"kind": kind, "costs": table}
-            entry: dict[str, Any] = {"id": sid}
-            if description:
-                entry["description"] = description
-            entry |= {"plan": plan, "behavior": behavior}
+            items = [
+                self.target(
+                    f"{sid}: {fq.label[:-1] if fq.label.endswith('s') else fq.label} {k + 1}",
+                    False,
+                    olds[k] if k < len(olds) else None,
+                )
+                for k in range(count)
+            ]
+            return True, items
+        if fq.kind in ("choice", "flag"):
+            options = list(fq.choices) if fq.kind == "choice" else ["yes", "no"]
+            default = fq.default if fq.kind == "choice" else ("yes" if fq.default else "no")
+            if not fq.required and fq.default is None:
+                options, default = ["default", *options], "default"
+            current = old if old is not None else default
+            if fq.kind == "flag" and old is not None:
+                current = "yes" if old else "no"
+            answer = self.asker.choice(
+                label, options, str(current) if str(current) in options else None
+            )
+            if answer == "default":
+                return False, None
+            chosen: Any = answer if fq.kind == "choice" else answer == "yes"
+            return chosen != fq.default or fq.required, chosen
+        unit = f" [{fq.unit}]" if fq.unit else ""
+        bounds = f" {fq.bounds()}" if fq.bounds() else ""
+        empty = (
+            ""
+            if fq.required
+            else f" (empty: {'none' if fq.default is None else _spell(fq.default)})"
+        )
+        prompt = f"{label}{unit}{bounds}{empty}"
+        shown = _spell(old, scale=fq.scale) if old is not None else ""
+        if fq.kind == "text":
+            text = self.asker.text(
+                prompt, shown, checks.nonempty("an answer") if fq.required else checks.one_line
+            )
+            return bool(text), text or None
+        answer = self.asker.text(prompt, shown, self._number_check(fq))
+        if not answer:
+            return False, None
+        values = [round(v * fq.scale, 12) for v in checks.vector(answer)]
+        if fq.kind == "integer":
+            return values[0] != fq.default or fq.required, int(values[0])
+        if fq.kind == "number":
+            if fq.unit == "mm" and 0 < values[0] / fq.scale < 1:
+                self.asker.say(
+                    f"warning: {label} {answer} mm is less than a millimetre; if you meant "
+                    f"{answer} m, answer {values[0] / fq.scale * 1000:g} (mm)"
+                )
+            return values[0] != fq.default or fq.required, values[0]
+        return True, values
+
+    def _number_check(self, fq: FieldQuestion) -> Check:
+        count = None if fq.kind == "numbers" else 1
+
+        def check(answer: str) -> str | None:
+            if not answer and not fq.required:
+                return None
+            problem = checks.numbers(count)(answer)
+            if problem is not None:
+                return "a number" if count == 1 else problem
+            values = [v * fq.scale for v in checks.vector(answer)]
+            if fq.kind == "integer" and any(v != int(v) for v in values):
+                return "a whole number"
+            for value in values:
+                problem = fq.check_number(value)
+                if problem is not None:
+                    return problem
+            return None
+
+        return check
+
+    # -- segments ------------------------------------------------------------------------
+    def segment(self, existing: dict[str, Any] | None = None) -> dict[str, Any] | None:
+        """Ask for one segment (the SEGMENT table); re-ask until it validates. None: no more."""
+        while True:
+            state: dict[str, Any] = {"existing": existing or {}}
+            for entry in SEGMENT:
+                if not getattr(self, f"ask_{entry.key}")(entry, state):
+                    return None
+            sid = state["sid"]
+            item: dict[str, Any] = {"id": sid}
+            if state["description"]:
+                item["description"] = state["description"]
+            item |= {"plan": state["plan"], "behavior": state["behavior"]}
             trial = copy.deepcopy(self.data)
             segments = trial.setdefault("segments", [])
             if existing is not None:
-                segments[[s["id"] for s in segments].index(existing["id"])] = entry
+                segments[[s.get("id") for s in segments].index(existing["id"])] = item
             else:
-                segments.append(entry)
+                segments.append(item)
             found = self.problems(trial, plan=self.plan)
             if not found:
-                return entry
+                return item
             self.asker.say(f"segment {sid} is not valid yet: " + "; ".join(found))
 
+    def ask_segment_id(self, entry: Question, state: dict[str, Any]) -> bool:
+        """The id (empty: no more segments)."""
+        old = state["existing"].get("id", "")
+        taken = [s.get("id") for s in self.data.get("segments") or [] if s.get("id") != old]
+        state["sid"] = self.ask(entry, checks.identifier(taken), str(old))
+        return bool(state["sid"])
 
-def new_task(asker: Asker, folder: Path, plan: bool = False) -> dict[str, Any]:
-    """Ask for a whole task; return its data (validated; with ``plan``, each segment planned)."""
-    data: dict[str, Any] = {"version": 1}
-    data["name"] = asker.text("task name", check=lambda a: None if a.strip() else "a name")
-    data["units"] = {"angles": asker.choice("angles in", ["deg", "rad"], "deg")}
-    data["robot"] = {"model": asker.choice("robot", ["edo"], "edo")}
-    scene_from = asker.text("take the scene from a task file (empty: an empty table)")
-    if scene_from:
-        from paci_cli.spec.load import load_task_data
+    def ask_description(self, entry: Question, state: dict[str, Any]) -> bool:
+        """An optional description."""
+        old = str(state["existing"].get("description", ""))
+        state["description"] = self.ask(entry, checks.one_line, old, sid=state["sid"])
+        return True
 
-        source = (folder / scene_from).resolve()
-        scene, _ = load_task_data(source, scene_from)
-        data["scene"] = plain(scene.get("scene", {}))
-    else:
-        data["scene"] = {"obstacles": [dict(DEFAULT_TABLE)], "locations": {}}
-    wizard = Wizard(asker, data, folder, plan)
-    while wizard.location() is not None:
-        pass
-    data["segments"] = []
-    while True:
-        entry = wizard.segment()
-        if entry is None:
-            break
-        data["segments"].append(entry)
-    if not data["segments"]:
-        from paci_cli.errors import Diagnostic, UserError
+    def ask_technique(self, entry: Question, state: dict[str, Any]) -> bool:
+        """One of the registered techniques."""
+        from paci_cli.techniques import TECHNIQUES
 
-        raise UserError(
-            "no segments",
-            [Diagnostic("paci new", 0, 0, "value", "a task needs at least one segment")],
+        kinds = TECHNIQUES.kinds()
+        old = (state["existing"].get("plan") or {}).get("technique")
+        default = old if old in kinds else ("user_defined" if "user_defined" in kinds else kinds[0])
+        state["technique"] = self.asker.choice(
+            entry.prompt.format(sid=state["sid"]), kinds, default
         )
-    return data
+        return True
 
+    def ask_fields(self, entry: Question, state: dict[str, Any]) -> bool:
+        """The technique's own fields (from its model)."""
+        from paci_cli.techniques import TECHNIQUES
 
-def plain(value: Any) -> Any:
-    """Plain dicts and lists of a loaded (merged) task, safe to change and dump."""
-    if isinstance(value, dict):
-        return {k: plain(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [plain(v) for v in value]
-    return value
-
-
-def edit_task(
-    asker: Asker, data: dict[str, Any], folder: Path, plan: bool = False
-) -> dict[str, Any] | None:
-    """An edit session over ``data`` (list, add, modify, delete, move, location).
-
-    Returns the edited task on ``save``, None on ``quit``.
-    """
-    data = copy.deepcopy(data)
-    wizard = Wizard(asker, data, folder, plan)
-    while True:
-        ids = [s["id"] for s in data["segments"]]
-        action = asker.choice(
-            "edit", ["list", "add", "modify", "delete", "move", "location", "save", "quit"], "save"
-        )
-        if action == "list":
-            for k, s in enumerate(data["segments"], start=1):
-                behavior = (
-                    s["behavior"] if isinstance(s["behavior"], str) else s["behavior"]["kind"]
-                )
-                asker.say(f"{k:2}. {s['id']}: {s['plan']['technique']}, {behavior}")
-        elif action == "add":
-            entry = wizard.segment()
-            if entry is not None:
-                data["segments"].append(entry)
-        elif action == "modify":
-            sid = asker.choice("segment to modify", ids)
-            existing = data["segments"][ids.index(sid)]
-            entry = wizard.segment(existing)
-            if entry is not None:
-                data["segments"][ids.index(sid)] = entry
-        elif action == "delete":
-            sid = asker.choice("segment to delete", ids)
-            trial = copy.deepcopy(data)
-            del trial["segments"][ids.index(sid)]
-            if trial["segments"]:
-                data = trial
-                wizard.data = data
-        elif action == "move":
-            sid = asker.choice("segment to move", ids)
-            position = int(asker.text("new position (1-based)", check=_number(0, len(ids))))
-            entry = data["segments"].pop(ids.index(sid))
-            data["segments"].insert(position - 1, entry)
-        elif action == "location":
-            found = wizard.location()
-            if found is not None:
-                name, pose = found
-                data.setdefault("scene", {}).setdefault("locations", {})[name] = pose
-        elif action == "save":
-            problems = wizard.problems(data)
-            if problems:
-                asker.say("not saved: " + "; ".join(problems))
+        technique = state["technique"]
+        old_plan = state["existing"].get("plan") or {}
+        old_plan = old_plan if old_plan.get("technique") == technique else {}
+        plan: dict[str, Any] = {"technique": technique}
+        for fq in technique_questions(TECHNIQUES.get(technique)):
+            if any(str(plan.get(k)) not in values for k, values in fq.when.items()):
                 continue
-            return data
+            keep, value = self.field(state["sid"], fq, old_plan.get(fq.name))
+            if keep:
+                plan[fq.name] = value
+        state["plan"] = plan
+        return True
+
+    def ask_behavior(self, entry: Question, state: dict[str, Any]) -> bool:
+        """A behaviour that fits the technique (asked only when more than one does)."""
+        sid = state["sid"]
+        kinds = fitting_behaviors(state["plan"])
+        old = state["existing"].get("behavior")
+        old_kind = old if isinstance(old, str) else (old or {}).get("kind")
+        if len(kinds) == 1:
+            state["kind"] = kinds[0]
+            self.asker.say(f"{sid}: supervised by {kinds[0]} (the only behaviour that fits)")
         else:
-            return None
+            default = (
+                old_kind
+                if old_kind in kinds
+                else ("limited_time_stop" if "limited_time_stop" in kinds else kinds[0])
+            )
+            state["kind"] = self.asker.choice(entry.prompt.format(sid=sid), kinds, default)
+        state["behavior"] = state["kind"]
+        return True
 
+    def ask_costs(self, entry: Question, state: dict[str, Any]) -> bool:
+        """Cost overrides of the behaviour's controllers."""
+        from paci_cli.behaviors import BEHAVIORS
+        from paci_cli.behaviors.base import CostOverride
 
-def derived(
-    original: dict[str, Any],
-    edited: dict[str, Any],
-    parent: str,
-    name: str | None = None,
-    description: str | None = None,
-) -> dict[str, Any]:
-    """A task that ``extends`` ``parent`` and holds only what ``edited`` changes in ``original``.
-
-    ``name`` and ``description`` are the derived task's (default: the edited task's).
-
-    Raises:
-        UserError: a deleted or reordered segment (``extends`` cannot express it).
-    """
-    from paci_cli.errors import Diagnostic, UserError
-
-    before = [s["id"] for s in original["segments"]]
-    after = [s["id"] for s in edited["segments"]]
-    if after[: len(before)] != before:
-        raise UserError(
-            "cannot derive",
-            [
-                Diagnostic(
-                    "--as",
-                    0,
-                    0,
-                    "value",
-                    "a derived task can change and append segments, not delete or reorder them",
-                    "save the edited task as a file of its own (without --as)",
-                )
-            ],
+        spec = BEHAVIORS.get(state["kind"])
+        controllers = tuple(spec.controllers)
+        if not any(any(c) for c in spec.default_costs.values()):  # no cost that does anything
+            return True
+        old = state["existing"].get("behavior")
+        old_costs = (
+            old.get("costs") if isinstance(old, dict) and old.get("kind") == state["kind"] else None
         )
-    out: dict[str, Any] = {"version": 1, "name": name or edited["name"], "extends": parent}
-    if description:
-        out["description"] = description
-    elif edited.get("description") != original.get("description") and edited.get("description"):
-        out["description"] = edited["description"]
-    for key in ("robot", "defaults"):
-        if edited.get(key) != original.get(key) and key in edited:
-            out[key] = edited[key]
-    scene = {}
-    old_locations = original.get("scene", {}).get("locations", {})
-    new_locations = {
-        k: v
-        for k, v in edited.get("scene", {}).get("locations", {}).items()
-        if old_locations.get(k) != v
-    }
-    if new_locations:
-        scene["locations"] = new_locations
-    if edited.get("scene", {}).get("obstacles") != original.get("scene", {}).get("obstacles"):
-        scene["obstacles"] = edited["scene"]["obstacles"]
-    if scene:
-        out["scene"] = scene
-    segments = []
-    for entry in edited["segments"]:
-        if entry["id"] not in before:
-            segments.append(entry)
-            continue
-        old = original["segments"][before.index(entry["id"])]
-        changed = {k: v for k, v in entry.items() if k != "id" and old.get(k) != v}
-        if changed:
-            segments.append({"id": entry["id"], **changed})
-    if segments:
-        out["segments"] = segments
-    return out
+        shown = " ".join(
+            f"{c}.{t}={_spell(v)}"
+            for c, terms in (old_costs or {}).items()
+            for t, v in (terms or {}).items()
+        )
+        answer = self.ask(
+            entry,
+            checks.costs(controllers, tuple(CostOverride.model_fields)),
+            shown,
+            sid=state["sid"],
+            example=f"{controllers[-1]}.base=4",
+        )
+        if answer:
+            state["behavior"] = {"kind": state["kind"], "costs": checks.parse_costs(answer)}
+        return True
 
 
-def dump_task(data: dict[str, Any]) -> str:
-    """Commented YAML of a task: one block per section, one comment per segment."""
-
-    def flow(value: Any) -> str:
-        text = yaml.safe_dump(value, default_flow_style=True, sort_keys=False, width=1000)
-        return text.removesuffix("\n").removesuffix("\n...").strip()
-
-    lines = [
-        f"# {data.get('name', 'task')}: written by paci new/edit (fields: docs/task-file.md)",
-        f"version: {data['version']}",
-        f"name: {flow(data['name'])}",
-    ]
-    for key in ("description", "extends"):
-        if data.get(key):
-            lines.append(f"{key}: {flow(data[key])}")
-    if "units" in data:
-        lines.append(f"units: {flow(data['units'])}")
-    if "robot" in data:
-        lines.append(f"robot: {flow(data['robot'])}")
-    if data.get("scene"):
-        lines += ["", "scene:"]
-        scene = data["scene"]
-        if "obstacles" in scene:
-            lines.append("  obstacles:" + (" []" if not scene["obstacles"] else ""))
-            lines += [f"    - {flow(o)}" for o in scene["obstacles"]]
-        if "locations" in scene:
-            lines.append("  locations:" + (" {}" if not scene["locations"] else ""))
-            lines += [f"    {name}: {flow(pose)}" for name, pose in scene["locations"].items()]
-    if "defaults" in data:
-        lines += ["", f"defaults: {flow(data['defaults'])}"]
-    if data.get("segments"):
-        lines += ["", "segments:"]
-        for k, s in enumerate(data["segments"], start=1):
-            behavior = s.get("behavior")
-            kind = behavior if isinstance(behavior, str) else (behavior or {}).get("kind", "")
-            technique = s.get("plan", {}).get("technique", "")
-            what = ", ".join(p for p in (technique, kind) if p) or "changes"
-            lines.append(f"  # {what}" if "extends" in data else f"  # {k}. {what}")
-            lines.append(f"  - id: {flow(s['id'])}")
-            for key in ("description", "plan", "behavior"):
-                if key in s:
-                    lines.append(f"    {key}: {flow(s[key])}")
-    return "\n".join(lines) + "\n"
+def _spell(value: Any, default: str = "", scale: float = 1.0) -> str:
+    """An old value as an answer: numbers separated by spaces."""
+    if value is None:
+        return default
+    if isinstance(value, list):
+        return " ".join(_spell(v, scale=scale) for v in value)
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int | float):
+        number = round(value / scale, 12)
+        return str(int(number)) if float(number).is_integer() else repr(float(number))
+    return str(value)

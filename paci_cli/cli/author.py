@@ -29,7 +29,8 @@ def new(
     plan: Annotated[bool, typer.Option(help="Also plan the task after each segment.")] = False,
 ) -> None:
     """Create a task file by answering questions; every answer is checked on the spot."""
-    from paci_cli.authoring.wizard import dump_task, new_task
+    from paci_cli.authoring.files import dump_task
+    from paci_cli.authoring.session import new_task
     from paci_cli.errors import Diagnostic, UserError
     from paci_cli.io import atomic_write_text
 
@@ -38,7 +39,17 @@ def new(
             "exists",
             [Diagnostic(str(task), 0, 0, "value", f"{task} exists", "use --force or paci edit")],
         )
-    data = new_task(_asker(answers), task.parent.resolve(), plan)
+    if not task.parent.resolve().is_dir():
+        raise UserError(
+            "no folder",
+            [
+                Diagnostic(
+                    str(task), 0, 0, "file-not-found", f"no folder {task.parent} to write into"
+                )
+            ],
+        )
+    asker = _asker(answers)
+    data = new_task(asker, task.parent.resolve(), plan)
     atomic_write_text(task, dump_task(data))
     print(f"wrote {task}: {len(data['segments'])} segment(s)")
 
@@ -59,11 +70,10 @@ def edit(
     """List, add, modify, delete and reorder segments; --as derives a new customization."""
     import os
 
-    from paci_cli.authoring.wizard import derived, dump_task, edit_task, plain
-    from paci_cli.errors import TaskFileError
+    from paci_cli.authoring.files import derived, dump_task, plain
+    from paci_cli.authoring.session import edit_task
     from paci_cli.io import atomic_write_text
     from paci_cli.spec.load import load_task_data
-    from paci_cli.spec.yaml_loader import YamlLoadError, load_yaml_file
 
     merged, _ = load_task_data(task, str(task))
     original = plain(merged)
@@ -77,21 +87,47 @@ def edit(
         print("quit: nothing saved")
         return
     if save_as is None:
-        try:
-            own = load_yaml_file(task, str(task))
-        except YamlLoadError as exc:
-            raise TaskFileError(str(task), exc.diagnostics) from None
+        text, own = _own(task)
         if isinstance(own, dict) and own.get("extends"):
             # keep it a derived task: its differences from the parent, old and new
             parent_file = str(own["extends"])
             parent_data, _ = load_task_data(task.parent / parent_file, parent_file)
             edited = derived(plain(parent_data), edited, parent_file)
-        atomic_write_text(task, dump_task(edited))
+        atomic_write_text(task, _keep_layout(text, own, edited))
         print(f"saved {task}")
         return
     parent = os.path.relpath(task.resolve(), save_as.resolve().parent)
-    atomic_write_text(save_as, dump_task(derived(original, edited, parent, name, description)))
+    result = derived(original, edited, parent, name, description)
+    if save_as.is_file():  # an existing derived task: change only what differs
+        text, own = _own(save_as)
+        atomic_write_text(save_as, _keep_layout(text, own, result))
+    else:
+        atomic_write_text(save_as, dump_task(result))
     print(f"saved {save_as} (extends {parent})")
+
+
+def _own(path: Path) -> tuple[str, object]:
+    """The text of a task file and its own (unmerged) data."""
+    from paci_cli.authoring.files import plain
+    from paci_cli.errors import TaskFileError
+    from paci_cli.spec.yaml_loader import YamlLoadError, parse_yaml_text, read_text_file
+
+    try:
+        text = read_text_file(path, str(path))
+        return text, plain(parse_yaml_text(text, str(path)))
+    except YamlLoadError as exc:
+        raise TaskFileError(str(path), exc.diagnostics) from None
+
+
+def _keep_layout(text: str, own: object, edited: dict[str, object]) -> str:
+    """The edited task as ``text`` changed where it differs (comments, order, style kept)."""
+    from paci_cli.authoring.files import dump_task
+    from paci_cli.authoring.roundtrip import edited_text
+
+    if not isinstance(own, dict):
+        return dump_task(edited)
+    kept = {k: own[k] for k in ("units",) if k in own and k not in edited}  # derived() omits it
+    return edited_text(text, own, {**edited, **kept})
 
 
 @boundary

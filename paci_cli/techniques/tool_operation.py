@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, ClassVar, Literal
+from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 from pydantic_core import PydanticCustomError
@@ -23,6 +23,16 @@ class Spec(TechniqueSpec):
     message: str | None = None
     """Shown to the operator during a wait."""
     moves: ClassVar[bool] = False
+    wizard: ClassVar[dict[str, dict[str, Any]]] = {
+        "width": {
+            "when": {"action": ["open", "close"]},
+            "required": True,
+            "unit": "mm",
+            "scale": 1e-3,
+        },
+        "message": {"when": {"action": ["wait"]}},
+    }
+    """What ``paci new`` asks (paci_cli.authoring.fields): the width in mm, for open/close only."""
 
     @model_validator(mode="after")
     def _width_matches_action(self) -> Spec:

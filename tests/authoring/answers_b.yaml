@@ -1,5 +1,7 @@
 # paci edit examples/customization_a.yaml --as B.yaml --answers tests/authoring/answers_b.yaml
-# derives customization B from A (paper §6): the answers, in the order paci asks.
+# derives customization B from A (paper §6): the answers, in the order paci asks
+# (docs/task-file.md, "Authoring"); an empty string takes the default shown by the prompt,
+# which for a modified segment is its current value.
 - customization-b     # name of the derived task
 - Customization A with the first component taken from D and C moved.
 - location            # edit: set a location
@@ -14,9 +16,11 @@
 - location            #   goal as
 - D
 - 0 0 0.10            #   offset [m]
-- RRTConnect
-- "1"                 #   velocity scale
-- "1"                 #   acceleration scale
+- ""                  #   start: previous
+- ""                  #   velocity scale: keep
+- ""                  #   acceleration scale: keep
+- ""                  #   planner: the task's default
+- ""                  #   planning time: the task's default
 - limited_time_stop
 - ""                  #   no cost overrides
 - modify
@@ -28,9 +32,10 @@
 - location
 - D
 - 0 0 0
+- ""                  #   start: previous
+- "0.5"               #   velocity scale
+- "1"                 #   acceleration scale
 - auto                #   legs: a straight tool line to a location
-- "0.5"
-- "1"
 - robot_trajectory_restrictive
 - ""
 - modify
@@ -42,9 +47,10 @@
 - location
 - D
 - 0 0 0.10
+- ""
+- "1"
+- "1"
 - auto
-- "1"
-- "1"
 - robot_trajectory_non_restrictive
 - ""
 - save

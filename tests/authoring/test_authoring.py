@@ -38,9 +38,11 @@ SESSION = [
     ("approach: goal: as", "location"),
     ("approach: goal: location", "P"),
     ("approach: goal: offset", "0 0 0.1"),
-    ("approach: planner", "RRTConnect"),
+    ("approach: start: as", "previous"),
     ("approach: velocity scale", "1"),
     ("approach: acceleration scale", "0.8"),
+    ("approach: planner", "default"),
+    ("approach: planning time", ""),
     ("approach: behaviour", "limited_time_stop"),
     ("approach: cost overrides", ""),
     ("segment id", "grip"),
@@ -63,7 +65,7 @@ def spawn(args: str, cwd: Path) -> pexpect.spawn:
         cwd=str(cwd),
         env=env,
         encoding="utf-8",
-        timeout=120,
+        timeout=60,
         dimensions=(40, 200),
     )
 
@@ -192,7 +194,7 @@ def test_quit_saves_nothing(tmp_path: Path) -> None:
 
 
 def test_a_derived_task_cannot_reorder_the_original() -> None:
-    from paci_cli.authoring.wizard import derived
+    from paci_cli.authoring.files import derived
 
     original = yaml.safe_load(GOLDEN.read_text())
     edited = {**original, "segments": list(reversed(original["segments"]))}
