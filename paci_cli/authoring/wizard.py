@@ -17,43 +17,14 @@ from pathlib import Path
 from typing import Any
 
 from paci_cli.authoring import checks
-from paci_cli.authoring.fields import FieldQuestion, technique_questions
+from paci_cli.authoring.fields import technique_questions
 from paci_cli.authoring.files import dump_task
 from paci_cli.authoring.questions import Asker, Check
 from paci_cli.authoring.table import LOCATION, SEGMENT, TARGET, Question, question
+from paci_cli.authoring.technique import ask_field, fitting_behaviors, spell
 
 PROBE = "check-location"
 """Id of the probe segment a new location is checked with (never shown)."""
-
-MAX_WAYPOINTS = 50
-"""Most waypoints the wizard asks for in one segment."""
-
-
-def fitting_behaviors(plan: dict[str, Any]) -> list[str]:
-    """The behaviours the validator accepts over ``plan`` (every one if the plan is invalid)."""
-    import yaml
-
-    from paci_cli.behaviors import BEHAVIORS
-    from paci_cli.errors import UserError
-    from paci_cli.spec.checks import check_behaviors
-    from paci_cli.spec.load import LoadedTask, validate_task_data
-    from paci_cli.spec.yaml_loader import YamlLoadError, parse_yaml_text
-
-    out = []
-    for kind in BEHAVIORS.kinds():
-        probe = {
-            "version": 1,
-            "name": "probe",
-            "segments": [{"id": "s", "plan": plan, "behavior": kind}],
-        }
-        try:
-            data = parse_yaml_text(yaml.safe_dump(probe), "probe")
-            task = validate_task_data(data, "probe")
-        except (UserError, YamlLoadError):
-            return BEHAVIORS.kinds()
-        if not check_behaviors(LoadedTask(task, Path("probe"), "probe", data)):
-            out.append(kind)
-    return out or BEHAVIORS.kinds()
 
 
 class Wizard:
@@ -99,7 +70,7 @@ class Wizard:
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as handle:
                 handle.write(dump_task(data))
-            report = validate_task_file(Path(name), "the task")
+            report = validate_task_file(Path(name), name)  # relative paths resolve from it
             diagnostics = [d for d in report.diagnostics if d.severity == "error"]
             for warning in report.diagnostics:
                 if warning.severity == "warning" and warning.message not in self._warned:
@@ -107,7 +78,7 @@ class Wizard:
                     self.asker.say(f"warning: {warning.message}")
             if plan and report.ok:
                 try:
-                    compile_task(Path(name), display="the task")
+                    compile_task(Path(name), display=name)
                 except UserError as exc:
                     diagnostics += exc.diagnostics
         finally:
@@ -195,7 +166,7 @@ class Wizard:
                 self.ask(
                     question(TARGET, "offset"),
                     checks.numbers(3),
-                    _spell(old.get("offset"), "0 0 0"),
+                    spell(old.get("offset"), "0 0 0"),
                     prompt=prompt,
                 )
             )
@@ -206,7 +177,7 @@ class Wizard:
                 self.ask(
                     question(TARGET, "position"),
                     checks.numbers(3),
-                    _spell(pose.get("xyz")),
+                    spell(pose.get("xyz")),
                     prompt=prompt,
                 )
             )
@@ -214,7 +185,7 @@ class Wizard:
                 self.ask(
                     question(TARGET, "orientation"),
                     checks.numbers(3),
-                    _spell(pose.get("rpy")),
+                    spell(pose.get("rpy")),
                     prompt=prompt,
                 )
             )
@@ -229,101 +200,13 @@ class Wizard:
         values = self.ask(
             question(TARGET, "joints"),
             check,
-            _spell(old.get("joints")),
+            spell(old.get("joints")),
             prompt=prompt,
             joints=joints,
         )
         return {"joints": checks.vector(values)}
 
     # -- technique fields ----------------------------------------------------------------
-    def field(self, sid: str, fq: FieldQuestion, old: Any) -> tuple[bool, Any]:
-        """Ask one technique field; (False, None) when it is left out of the plan block."""
-        label = f"{sid}: {fq.label}"
-        if fq.kind == "target":
-            value = self.target(label, fq.start, old)
-            return (value != "previous" or fq.required), value
-        if fq.kind == "targets":
-            olds = old if isinstance(old, list) else []
-            count = int(
-                self.asker.text(
-                    f"{sid}: how many {fq.label}",
-                    str(len(olds) or 1),
-                    checks.integer(1, MAX_WAYPOINTS),
-                )
-            )
-            items = [
-                self.target(
-                    f"{sid}: {fq.label[:-1] if fq.label.endswith('s') else fq.label} {k + 1}",
-                    False,
-                    olds[k] if k < len(olds) else None,
-                )
-                for k in range(count)
-            ]
-            return True, items
-        if fq.kind in ("choice", "flag"):
-            options = list(fq.choices) if fq.kind == "choice" else ["yes", "no"]
-            default = fq.default if fq.kind == "choice" else ("yes" if fq.default else "no")
-            if not fq.required and fq.default is None:
-                options, default = ["default", *options], "default"
-            current = old if old is not None else default
-            if fq.kind == "flag" and old is not None:
-                current = "yes" if old else "no"
-            answer = self.asker.choice(
-                label, options, str(current) if str(current) in options else None
-            )
-            if answer == "default":
-                return False, None
-            chosen: Any = answer if fq.kind == "choice" else answer == "yes"
-            return chosen != fq.default or fq.required, chosen
-        unit = f" [{fq.unit}]" if fq.unit else ""
-        bounds = f" {fq.bounds()}" if fq.bounds() else ""
-        empty = (
-            ""
-            if fq.required
-            else f" (empty: {'none' if fq.default is None else _spell(fq.default)})"
-        )
-        prompt = f"{label}{unit}{bounds}{empty}"
-        shown = _spell(old, scale=fq.scale) if old is not None else ""
-        if fq.kind == "text":
-            text = self.asker.text(
-                prompt, shown, checks.nonempty("an answer") if fq.required else checks.one_line
-            )
-            return bool(text), text or None
-        answer = self.asker.text(prompt, shown, self._number_check(fq))
-        if not answer:
-            return False, None
-        values = [round(v * fq.scale, 12) for v in checks.vector(answer)]
-        if fq.kind == "integer":
-            return values[0] != fq.default or fq.required, int(values[0])
-        if fq.kind == "number":
-            if fq.unit == "mm" and 0 < values[0] / fq.scale < 1:
-                self.asker.say(
-                    f"warning: {label} {answer} mm is less than a millimetre; if you meant "
-                    f"{answer} m, answer {values[0] / fq.scale * 1000:g} (mm)"
-                )
-            return values[0] != fq.default or fq.required, values[0]
-        return True, values
-
-    def _number_check(self, fq: FieldQuestion) -> Check:
-        count = None if fq.kind == "numbers" else 1
-
-        def check(answer: str) -> str | None:
-            if not answer and not fq.required:
-                return None
-            problem = checks.numbers(count)(answer)
-            if problem is not None:
-                return "a number" if count == 1 else problem
-            values = [v * fq.scale for v in checks.vector(answer)]
-            if fq.kind == "integer" and any(v != int(v) for v in values):
-                return "a whole number"
-            for value in values:
-                problem = fq.check_number(value)
-                if problem is not None:
-                    return problem
-            return None
-
-        return check
-
     # -- segments ------------------------------------------------------------------------
     def segment(self, existing: dict[str, Any] | None = None) -> dict[str, Any] | None:
         """Ask for one segment (the SEGMENT table); re-ask until it validates. None: no more."""
@@ -384,7 +267,7 @@ class Wizard:
         for fq in technique_questions(TECHNIQUES.get(technique)):
             if any(str(plan.get(k)) not in values for k, values in fq.when.items()):
                 continue
-            keep, value = self.field(state["sid"], fq, old_plan.get(fq.name))
+            keep, value = ask_field(self, state["sid"], fq, old_plan.get(fq.name))
             if keep:
                 plan[fq.name] = value
         state["plan"] = plan
@@ -423,7 +306,7 @@ class Wizard:
             old.get("costs") if isinstance(old, dict) and old.get("kind") == state["kind"] else None
         )
         shown = " ".join(
-            f"{c}.{t}={_spell(v)}"
+            f"{c}.{t}={spell(v)}"
             for c, terms in (old_costs or {}).items()
             for t, v in (terms or {}).items()
         )
@@ -437,17 +320,3 @@ class Wizard:
         if answer:
             state["behavior"] = {"kind": state["kind"], "costs": checks.parse_costs(answer)}
         return True
-
-
-def _spell(value: Any, default: str = "", scale: float = 1.0) -> str:
-    """An old value as an answer: numbers separated by spaces."""
-    if value is None:
-        return default
-    if isinstance(value, list):
-        return " ".join(_spell(v, scale=scale) for v in value)
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, int | float):
-        number = round(value / scale, 12)
-        return str(int(number)) if float(number).is_integer() else repr(float(number))
-    return str(value)

@@ -73,15 +73,24 @@ def edit(
     from paci_cli.authoring.files import derived, dump_task, plain
     from paci_cli.authoring.session import edit_task
     from paci_cli.io import atomic_write_text
-    from paci_cli.spec.load import load_task_data
+    from paci_cli.spec.load import load_task, load_task_data
 
+    load_task(task, str(task))  # a file of the right shape (its diagnostics otherwise)
     merged, _ = load_task_data(task, str(task))
     original = plain(merged)
     asker = _asker(answers)
     name = description = None
     if save_as is not None:
-        name = asker.text("name of the derived task", save_as.stem.replace("_", "-"))
-        description = asker.text("its description (empty: the original's)") or None
+        from paci_cli.authoring.checks import nonempty, one_line
+        from paci_cli.authoring.table import EDIT, question
+
+        name = asker.text(
+            question(EDIT, "derived_name").prompt,
+            save_as.stem.replace("_", "-"),
+            nonempty("a name"),
+        )
+        description = asker.text(question(EDIT, "derived_description").prompt, "", one_line)
+        description = description or None
     edited = edit_task(asker, original, task.parent.resolve(), plan)
     if edited is None:
         print("quit: nothing saved")
