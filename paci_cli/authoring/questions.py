@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 from paci_cli.errors import Diagnostic, UserError
 
@@ -98,53 +98,52 @@ class AnswersAsker:
     def from_file(cls, path: Path) -> AnswersAsker:
         """Read an answers file: a YAML list whose items are single answers (scalars).
 
+        The file is composed, not constructed: each answer is taken as written (``yes`` stays
+        ``yes``, ``0.10`` stays ``0.10``) and no tag or alias can turn it into anything else.
+
         Raises:
             UserError: the file cannot be read, is not YAML, or is not a list of scalars.
         """
         import yaml
 
-        from paci_cli.spec.yaml_loader import LocList, YamlLoadError, load_yaml_file
+        from paci_cli.spec.yaml_loader import YamlLoadError, read_text_file
 
         display = str(path)
         try:
-            data = load_yaml_file(path, display)
+            text = read_text_file(path, display)
         except YamlLoadError as exc:
             raise UserError(f"{display}: invalid answers file", exc.diagnostics) from None
-        if not isinstance(data, LocList):
-            return _not_a_list(display, getattr(data, "mark", None))
-        if len(data) > MAX_ANSWERS:
-            raise UserError(
-                "bad answers file",
-                [
-                    Diagnostic(
-                        display, 1, 1, "value", f"more than {MAX_ANSWERS} answers in one file"
-                    )
-                ],
+        node = _compose(text, display)
+        if not isinstance(node, yaml.SequenceNode):
+            raise _bad_file(
+                display,
+                node,
+                "an answers file is a YAML list of answers",
+                "write one answer per line: `- pick-and-place`",
             )
-        # The strict loader vouched for the file; the node graph gives each answer as written
-        # (``yes`` stays ``yes``, ``0.10`` stays ``0.10``).
-        node = yaml.compose(path.read_text(encoding="utf-8-sig"), Loader=yaml.SafeLoader)
-        if not isinstance(node, yaml.SequenceNode):  # pragma: no cover - the loader said list
-            return _not_a_list(display, data.mark)
+        if len(node.value) > MAX_ANSWERS:
+            raise _bad_file(display, node, f"more than {MAX_ANSWERS} answers in one file")
         answers: list[str] = []
         marks: list[tuple[int, int]] = []
-        for item, value, mark in zip(node.value, data, data.item_marks, strict=True):
+        for item in node.value:
             if not isinstance(item, yaml.ScalarNode):
-                raise UserError(
-                    "bad answers file",
-                    [
-                        Diagnostic(
-                            display,
-                            mark.line,
-                            mark.col,
-                            "type",
-                            "an answer is one line of text, not a list or a mapping",
-                            "quote it: '[1, 2]' or write the numbers separated by spaces",
-                        )
-                    ],
+                raise _bad_file(
+                    display,
+                    item,
+                    "an answer is one line of text, not a list or a mapping",
+                    "quote it: '[1, 2]' or write the numbers separated by spaces",
                 )
-            answers.append("" if value is None else str(item.value))
-            marks.append((mark.line, mark.col))
+            if item.tag not in _PLAIN_TAGS:
+                raise _bad_file(
+                    display,
+                    item,
+                    f"an answer with the tag {item.tag}",
+                    "remove the tag",
+                    "yaml-tag",
+                )
+            null = item.tag == "tag:yaml.org,2002:null" and item.style is None
+            answers.append("" if null else str(item.value))
+            marks.append((item.start_mark.line + 1, item.start_mark.column + 1))
         return cls(answers, display, marks)
 
     def _bad(self, message: str, code: str = "value", hint: str | None = None) -> UserError:
@@ -200,19 +199,52 @@ class AnswersAsker:
         print(message, file=sys.stderr)
 
 
-def _not_a_list(display: str, mark: object) -> AnswersAsker:
-    line = getattr(mark, "line", 1)
-    col = getattr(mark, "col", 1)
-    raise UserError(
-        "bad answers file",
-        [
-            Diagnostic(
-                display,
-                line,
-                col,
-                "type",
-                "an answers file is a YAML list of answers",
-                "write one answer per line: `- pick-and-place`",
-            )
-        ],
-    )
+_PLAIN_TAGS = {
+    "tag:yaml.org,2002:str",
+    "tag:yaml.org,2002:int",
+    "tag:yaml.org,2002:float",
+    "tag:yaml.org,2002:bool",
+    "tag:yaml.org,2002:null",
+    "tag:yaml.org,2002:timestamp",
+}
+"""Tags a plain (untagged) scalar resolves to; an explicit other tag is refused."""
+
+
+def _compose(text: str, display: str) -> Any:
+    """The YAML node of ``text`` (nothing constructed), or a located error."""
+    import yaml
+
+    try:
+        return yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+        message = str(exc.problem or exc.context or "not YAML")
+        raise UserError(
+            "bad answers file", [Diagnostic(display, line, col, "yaml-syntax", message)]
+        ) from None
+    except yaml.reader.ReaderError as exc:
+        line = text[: exc.position].count("\n") + 1
+        col = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
+        message = f"character #x{exc.character:04x} is not allowed"
+        raise UserError(
+            "bad answers file", [Diagnostic(display, line, col, "encoding", message)]
+        ) from None
+    except yaml.YAMLError as exc:
+        raise UserError(
+            "bad answers file", [Diagnostic(display, 1, 1, "yaml-syntax", str(exc))]
+        ) from None
+    except RecursionError:
+        message = "nesting too deep for an answers file"
+        raise UserError(
+            "bad answers file", [Diagnostic(display, 1, 1, "yaml-syntax", message)]
+        ) from None
+
+
+def _bad_file(
+    display: str, node: Any, message: str, hint: str | None = None, code: str = "type"
+) -> UserError:
+    """A located error about the answers file's shape."""
+    mark = getattr(node, "start_mark", None)
+    line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+    return UserError("bad answers file", [Diagnostic(display, line, col, code, message, hint)])

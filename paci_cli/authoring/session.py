@@ -92,6 +92,28 @@ class NewTask(Wizard):
         value = checks.vector(self.ask(entry, check, "360" if self.deg else "6.28"))[0]
         self.data["robot"] = {"model": urdf_model(urdf, self.tool_frame, value)}
 
+    def ask_gripper(self, entry: Question) -> None:
+        """The gripper of a URDF robot, in mm (empty: none)."""
+        model = (self.data.get("robot") or {}).get("model")
+        if self.urdf is None or not isinstance(model, dict):
+            return
+
+        def check(answer: str) -> str | None:
+            if not answer:
+                return None
+            values = checks.parse_numbers(answer)
+            if values is None or len(values) != 3:
+                return "give min width, max width and speed, e.g. 0 80 40"
+            low, high, speed = values
+            if not (0 <= low < high and speed > 0):
+                return "0 <= min width < max width, and speed > 0"
+            return None
+
+        answer = self.ask(entry, check)
+        if answer:
+            low, high, speed = (round(v / 1000.0, 12) for v in checks.vector(answer))
+            model["gripper"] = {"min_width": low, "max_width": high, "speed": speed}
+
     def _check_scene(self, answer: str) -> str | None:
         from paci_cli.errors import UserError
         from paci_cli.spec.load import load_task_data

@@ -47,6 +47,12 @@ TASK: tuple[Question, ...] = (
         "the robot is `urdf`",
     ),
     Question(
+        "gripper",
+        "gripper: min width, max width [mm] and finger speed [mm/s] (empty: no gripper)",
+        "three numbers, 0 <= min < max, speed > 0; empty: a robot without gripper",
+        "the robot is `urdf`",
+    ),
+    Question(
         "scene",
         "take the scene from a task file (empty: an empty table)",
         "a task file whose `scene` is copied, relative to the task file's folder; "

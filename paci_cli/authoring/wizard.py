@@ -64,9 +64,15 @@ class Wizard:
         ``data`` is written to a temporary file beside the task, so relative paths resolve.
         """
         from paci_cli.api import compile_task, validate_task_file
-        from paci_cli.errors import UserError
+        from paci_cli.errors import Diagnostic, UserError
 
-        fd, name = tempfile.mkstemp(suffix=".yaml", dir=self.folder, prefix=".paci-new-")
+        try:
+            fd, name = tempfile.mkstemp(suffix=".yaml", dir=self.folder, prefix=".paci-new-")
+        except OSError as exc:
+            message = f"cannot write a trial file into {self.folder}: {exc.strerror}"
+            raise UserError(
+                "cannot check", [Diagnostic(str(self.folder), 0, 0, "file-not-found", message)]
+            ) from None
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as handle:
                 handle.write(dump_task(data))

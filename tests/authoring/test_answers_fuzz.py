@@ -93,3 +93,34 @@ def test_no_answers_file_crashes_paci_new_and_every_error_is_located(text: str) 
             assert not (Path(folder) / "task.yaml").exists()
         else:
             assert (Path(folder) / "task.yaml").is_file()
+
+
+EDIT_WORDS = [
+    "list", "add", "modify", "delete", "move", "location", "save", "quit", "approach", "grip",
+    "1", "2", "3", "", "P", "0.3 -0.2 0.05", "0 180 0", "user_defined", "tool_operation",
+    "close", "wait", "28", "limited_time_stop", "robot_trajectory_restrictive", "joints",
+    "previous", "relevant_trajectory", "0 0 0.1",
+]  # fmt: skip
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(
+    answers=st.lists(st.one_of(st.sampled_from(EDIT_WORDS), answer), max_size=30),
+    derive=st.booleans(),
+)
+def test_no_answers_file_crashes_paci_edit(answers: list[str], derive: bool) -> None:
+    golden = Path(__file__).with_name("golden_new.yaml").read_text()
+    with tempfile.TemporaryDirectory() as folder:
+        task = Path(folder) / "task.yaml"
+        task.write_text(golden)
+        path = Path(folder) / "answers.yaml"
+        path.write_text(yaml.safe_dump([*answers, "save"]))
+        derived = ["--as", str(Path(folder) / "derived.yaml")] if derive else []
+        result = runner.invoke(app, ["edit", str(task), "--answers", str(path), *derived])
+        assert result.exit_code in (0, 1), result.output
+        for line in result.output.splitlines():
+            if "error[" in line and not line.startswith("--as:"):
+                found = LOCATED.match(line)
+                assert found is not None and found["file"] == str(path), line
+        if result.exit_code == 1 and not derive:
+            assert task.read_text() == golden  # nothing half-written

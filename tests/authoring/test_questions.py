@@ -189,10 +189,16 @@ def test_a_joint_vector_of_the_wrong_length_is_refused(tmp_path: Path, edo) -> N
 
 def test_a_urdf_robot_gets_its_links_and_joints_asked(tmp_path: Path) -> None:
     shutil.copy(ROOT / "paci_cli" / "robots" / "edo" / "edo.urdf", tmp_path / "arm.urdf")
-    asker = AnswersAsker(joint_session(["urdf", "arm.urdf", "tcp", "45"], "0 10 20 0 30 0"))
+    session = joint_session(["urdf", "arm.urdf", "tcp", "45", "0 80 40"], "0 10 20 0 30 0")
+    asker = AnswersAsker(session)
     data = new_task(asker, tmp_path)
     assert data["robot"] == {
-        "model": {"urdf": "arm.urdf", "tool_frame": "tcp", "acceleration_limits": [45.0] * 6}
+        "model": {
+            "urdf": "arm.urdf",
+            "tool_frame": "tcp",
+            "acceleration_limits": [45.0] * 6,
+            "gripper": {"min_width": 0.0, "max_width": 0.08, "speed": 0.04},
+        }
     }
     joint_prompt = next(line for line in asker.log if line.startswith("home: goal: joints "))
     assert "joint_1 joint_2 joint_3 joint_4 joint_5 joint_6 [deg]" in joint_prompt
