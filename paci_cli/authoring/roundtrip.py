@@ -13,6 +13,7 @@ from typing import Any
 
 from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
+from ruamel.yaml.scalarstring import SingleQuotedScalarString
 from ruamel.yaml.util import load_yaml_guess_indent
 
 
@@ -24,6 +25,8 @@ def _fresh(value: Any, flow: bool, children_flow: bool = True) -> Any:
             node[key] = _fresh(item, children_flow, children_flow)
     elif isinstance(value, list):
         node = CommentedSeq([_fresh(item, children_flow, children_flow) for item in value])
+    elif isinstance(value, str):
+        return _quoted_if_needed(value)
     else:
         return value
     if flow:
@@ -31,6 +34,14 @@ def _fresh(value: Any, flow: bool, children_flow: bool = True) -> Any:
     else:
         node.fa.set_block_style()
     return node
+
+
+def _quoted_if_needed(text: str) -> Any:
+    """``text``, quoted when paci's YAML 1.1 reader would not read it back as this string."""
+    import yaml
+
+    tag = yaml.resolver.Resolver().resolve(yaml.ScalarNode, text, (True, False))  # type: ignore[no-untyped-call]
+    return SingleQuotedScalarString(text) if tag != "tag:yaml.org,2002:str" else text
 
 
 def _is_flow(node: Any) -> bool:

@@ -82,7 +82,8 @@ SEGMENT: tuple[Question, ...] = (
     Question(
         "behavior",
         "{sid}: behaviour",
-        "a behaviour that can supervise the technique",
+        "a behaviour that can supervise the technique; then the behaviour's own fields, if its "
+        "model declares any beyond the distances and costs every behaviour has",
         "more than one behaviour fits (a `wait` gets `human_contact`)",
     ),
     Question(

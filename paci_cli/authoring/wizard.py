@@ -225,7 +225,13 @@ class Wizard:
             item: dict[str, Any] = {"id": sid}
             if state["description"]:
                 item["description"] = state["description"]
-            item |= {"plan": state["plan"], "behavior": state["behavior"]}
+            behavior: Any = {"kind": state["kind"], **state["behavior_fields"]}
+            if state["costs"]:
+                behavior["costs"] = state["costs"]
+            item |= {
+                "plan": state["plan"],
+                "behavior": behavior if len(behavior) > 1 else state["kind"],
+            }
             trial = copy.deepcopy(self.data)
             segments = trial.setdefault("segments", [])
             if existing is not None:
@@ -295,7 +301,21 @@ class Wizard:
                 else ("limited_time_stop" if "limited_time_stop" in kinds else kinds[0])
             )
             state["kind"] = self.asker.choice(entry.prompt.format(sid=sid), kinds, default)
-        state["behavior"] = state["kind"]
+        from paci_cli.behaviors import BEHAVIORS
+        from paci_cli.behaviors.base import BehaviorSpec
+
+        # fields the wizard does not ask (distances) stay as the file had them
+        same = isinstance(old, dict) and old.get("kind") == state["kind"]
+        fields = {k: v for k, v in old.items() if k not in ("kind", "costs")} if same else {}
+        spec = BEHAVIORS.get(state["kind"])
+        for fq in technique_questions(spec):  # the behaviour's own fields, if it declares any
+            if fq.name not in BehaviorSpec.model_fields:
+                keep, value = ask_field(self, sid, fq, fields.get(fq.name))
+                fields.pop(fq.name, None)
+                if keep:
+                    fields[fq.name] = value
+        state["behavior_fields"] = fields
+        state["costs"] = None
         return True
 
     def ask_costs(self, entry: Question, state: dict[str, Any]) -> bool:
@@ -323,6 +343,5 @@ class Wizard:
             sid=state["sid"],
             example=f"{controllers[-1]}.base=4",
         )
-        if answer:
-            state["behavior"] = {"kind": state["kind"], "costs": checks.parse_costs(answer)}
+        state["costs"] = checks.parse_costs(answer) if answer else None
         return True

@@ -277,3 +277,48 @@ def test_the_session_follows_the_question_table(tmp_path: Path) -> None:
 def test_the_docs_show_the_question_table() -> None:
     text = (ROOT / "docs" / "task-file.md").read_text(encoding="utf-8")
     assert questions_markdown() in text, "run: python tools/write_authoring_doc.py"
+
+
+THROWAWAY_BEHAVIOR = '''
+    """A behaviour registered by a test, in a module of its own."""
+
+    from typing import ClassVar, Literal
+
+    from paci_cli.behaviors.base import BehaviorSpec, Cost
+
+
+    class Spec(BehaviorSpec):
+        """Wait a fixed time, then go around."""
+
+        kind: Literal["throwaway_patience"]
+        patience: float = 2.0
+        """How long to wait before going around [s]."""
+        controllers: ClassVar[tuple[str, ...]] = ("stop_and_go", "replan")
+        default_costs: ClassVar[dict[str, Cost]] = {
+            "stop_and_go": Cost(0.0, 0.0, 1.0),
+            "replan": Cost(2.0, 0.0, 0.0),
+        }
+'''
+
+
+def test_a_behaviour_in_a_new_module_is_offered_with_its_own_questions(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from paci_cli.behaviors import BEHAVIORS
+
+    write(tmp_path / "plugins", "throwaway_patience.py", textwrap.dedent(THROWAWAY_BEHAVIOR))
+    monkeypatch.syspath_prepend(str(tmp_path / "plugins"))
+    spec = importlib.import_module("throwaway_patience").Spec
+    monkeypatch.setattr(BEHAVIORS, "_entries", dict(BEHAVIORS._entries))
+    BEHAVIORS.register(spec.kind_name(), spec, spec.__doc__ or "")
+
+    answers = ANSWERS[: PROMPTS.index("approach: behaviour")]
+    answers += ["throwaway_patience", "5", "replan.base=3"]
+    asker = AnswersAsker(answers)
+    with pytest.raises(UserError):  # the answers end after its cost overrides
+        new_task(asker, tmp_path)
+    assert "approach: behaviour throwaway_patience" in asker.log
+    assert "approach: patience [s] (empty: 2) 5" in asker.log
+    assert any(
+        line.startswith("approach: cost overrides, e.g. replan.base=4") for line in asker.log
+    )

@@ -87,3 +87,28 @@ def test_unchanged_numbers_keep_their_spelling() -> None:
     assert edited_text(text, old, new) == (
         "version: 1\nname: t\ndefaults: {reaction_distance: 0.150, planning_time: 2.0}\n"
     )
+
+
+def test_a_new_word_that_yaml_1_1_reads_as_a_bool_is_quoted() -> None:
+    text = "version: 1\nname: t\ndescription: a cell\n"
+    old = yaml.safe_load(text)
+    after = edited_text(text, old, {**old, "description": "yes"})
+    assert after == "version: 1\nname: t\ndescription: 'yes'\n"
+    assert yaml.safe_load(after)["description"] == "yes"
+
+
+def test_modifying_a_segment_keeps_the_behaviour_fields_it_does_not_ask(tmp_path: Path) -> None:
+    text = (tmp_path / "x").parent.joinpath("task.yaml")
+    golden = (Path(__file__).with_name("golden_new.yaml")).read_text()
+    text.write_text(
+        golden.replace(
+            "    behavior: limited_time_stop",
+            "    behavior: {kind: limited_time_stop, reaction_distance: 0.2}  # closer",
+        )
+    )
+    before = text.read_text()
+    answers = ["modify", "approach", *[""] * 13, "save"]
+    path = write(tmp_path, "answers.yaml", yaml.safe_dump(answers))
+    result = runner.invoke(app, ["edit", str(text), "--answers", str(path)])
+    assert result.exit_code == 0, result.output
+    assert text.read_text() == before
