@@ -48,7 +48,8 @@ CODES: dict[str, str] = {
     "collision": "a configuration collides with the scene or with the robot itself",
     "robot-model": "the robot model (URDF/SRDF) cannot be loaded",
     "plan-file": "a plan file that is malformed, of another version, edited, or for another robot",
-    "no-path": "the planner found no collision-free path within its time budget",
+    "no-path": "the planner found no collision-free path within its budget of validity checks",
+    "planner-guard": "a planner ran into its wall-clock guard (planning_time) before its budget",
     "line-unreachable": "a straight tool line leaves the reachable space or jumps IK branches",
     "line-collision": "a straight tool line collides",
     "retime": "no time parameterisation within the limits was found",
@@ -60,6 +61,7 @@ CODES: dict[str, str] = {
     "trace-event": "an unknown trace event",
     "trace-part": "a body part that first appears after the trace's first time stamp",
     "run-option": "a run option that does not fit the plan (segment, behaviour, rate)",
+    "run-dir": "a run directory that is missing, unreadable or inconsistent",
     "edo": "the e.DO refused, failed or did not answer a command (the stream stopped)",
     "sweep-grid": "a sweep grid, segment choice or grid point that cannot be run (d = t - R <= 0)",
 }
