@@ -20,6 +20,7 @@
 - ""                  #   velocity scale: keep
 - ""                  #   acceleration scale: keep
 - ""                  #   planner: the task's default
+- ""                  #   planning budget: the task's default
 - ""                  #   planning time: the task's default
 - limited_time_stop
 - ""                  #   no cost overrides

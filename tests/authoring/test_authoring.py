@@ -42,6 +42,7 @@ SESSION = [
     ("approach: velocity scale", "1"),
     ("approach: acceleration scale", "0.8"),
     ("approach: planner", "default"),
+    ("approach: planning budget", ""),
     ("approach: planning time", ""),
     ("approach: behaviour", "limited_time_stop"),
     ("approach: cost overrides", ""),

@@ -165,7 +165,7 @@ def test_new_offers_every_registered_robot_and_a_urdf(
 def joint_session(robot: list[str], joints: str) -> list[str]:
     return [
         "t", "deg", *robot, "", "",  # no locations
-        "home", "", "user_defined", "joints", joints, "", "", "", "", "",
+        "home", "", "user_defined", "joints", joints, "", "", "", "", "", "",
         "limited_time_stop", "", "",
     ]  # fmt: skip
 

@@ -107,7 +107,7 @@ def test_modifying_a_segment_keeps_the_behaviour_fields_it_does_not_ask(tmp_path
         )
     )
     before = text.read_text()
-    answers = ["modify", "approach", *[""] * 13, "save"]
+    answers = ["modify", "approach", *[""] * 14, "save"]
     path = write(tmp_path, "answers.yaml", yaml.safe_dump(answers))
     result = runner.invoke(app, ["edit", str(text), "--answers", str(path)])
     assert result.exit_code == 0, result.output
