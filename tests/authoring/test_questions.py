@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import re
 import shutil
 import textwrap
 from pathlib import Path
@@ -13,7 +14,7 @@ from typer.testing import CliRunner
 
 from paci_cli.authoring.questions import AnswersAsker
 from paci_cli.authoring.session import new_task
-from paci_cli.authoring.table import TASK, questions_markdown
+from paci_cli.authoring.table import LOCATION, SEGMENT, TASK, Question, questions_markdown
 from paci_cli.cli.app import app
 from paci_cli.errors import UserError
 from tests.authoring.test_authoring import SESSION
@@ -322,3 +323,31 @@ def test_a_behaviour_in_a_new_module_is_offered_with_its_own_questions(
     assert any(
         line.startswith("approach: cost overrides, e.g. replan.base=4") for line in asker.log
     )
+
+
+def template(prompt: str) -> re.Pattern[str]:
+    """A question's prompt template as a pattern over logged lines."""
+    parts = re.split(r"\{[a-z]+\}", prompt)
+    return re.compile("^" + ".+?".join(re.escape(p) for p in parts))
+
+
+@pytest.mark.parametrize(
+    ("table", "keys", "first"),
+    [
+        (LOCATION, ["location_name", "position", "orientation", "location_name"], "location name"),
+        (SEGMENT, ["segment_id", "description", "technique", "behavior", "costs"], "segment id"),
+    ],
+)
+def test_locations_and_segments_are_asked_in_table_order(
+    tmp_path: Path, table: tuple[Question, ...], keys: list[str], first: str
+) -> None:
+    asker = AnswersAsker(ANSWERS)
+    new_task(asker, tmp_path)
+    patterns = [(q.key, template(q.prompt)) for q in table if q.key != "fields"]
+    start = next(k for k, line in enumerate(asker.log) if line.startswith(first))
+    asked = []
+    for line in asker.log[start:]:
+        key = next((key for key, pattern in patterns if pattern.match(line)), None)
+        if key is not None:
+            asked.append(key)
+    assert asked[: len(keys)] == keys
