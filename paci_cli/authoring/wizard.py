@@ -109,8 +109,12 @@ class Wizard:
     # -- locations -----------------------------------------------------------------------
     def location(self) -> tuple[str, dict[str, Any]] | None:
         """Ask for one named location (empty name: no more); re-ask until it validates."""
-        scene = self.data.setdefault("scene", {})
-        locations = scene.setdefault("locations", {})
+        if not isinstance(self.data.get("scene"), dict):
+            self.data["scene"] = {}
+        scene = self.data["scene"]
+        if not isinstance(scene.get("locations"), dict):
+            scene["locations"] = {}
+        locations = scene["locations"]
         while True:
             name = self.ask(question(LOCATION, "location_name"), checks.identifier())
             if not name:
