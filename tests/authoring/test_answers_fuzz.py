@@ -16,7 +16,14 @@ from paci_cli.cli.app import app
 from tests.authoring.test_authoring import SESSION
 
 runner = CliRunner()
-ANSWERS = [text for _, text in SESSION]
+BASES = [
+    [text for _, text in SESSION],
+    [
+        str(a)
+        for a in yaml.safe_load(Path(__file__).with_name("answers_waypoints.yaml").read_text())
+    ],
+]
+"""Valid sessions the mutations start from: the golden one, and one with waypoints."""
 
 # Answers that broke the wizard before (issue 16) and their relatives: words where numbers are
 # asked, fractions where counts are, huge, tiny, negative, non-finite, wrong counts, names that
@@ -41,7 +48,7 @@ answer = st.one_of(
 @st.composite
 def answers_files(draw: st.DrawFn) -> str:
     """The golden session's answers, mutated; rarely, bytes of the file itself changed."""
-    answers = list(ANSWERS)
+    answers = list(draw(st.sampled_from(BASES)))
     for _ in range(draw(st.integers(1, 4))):
         where = draw(st.integers(0, len(answers)))
         how = draw(st.sampled_from(["replace", "insert", "delete", "truncate"]))
@@ -65,6 +72,14 @@ def answers_files(draw: st.DrawFn) -> str:
 
 
 LOCATED = re.compile(r"^(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): (error|warning)\[[a-z-]+\]: ")
+
+
+def test_the_base_sessions_are_valid(tmp_path: Path) -> None:
+    for k, answers in enumerate(BASES):
+        path = tmp_path / f"answers{k}.yaml"
+        path.write_text(yaml.safe_dump(answers))
+        result = runner.invoke(app, ["new", str(tmp_path / f"t{k}.yaml"), "--answers", str(path)])
+        assert result.exit_code == 0, result.output
 
 
 @settings(

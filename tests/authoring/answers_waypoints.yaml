@@ -1,0 +1,33 @@
+# paci new --answers: waypoints (a location, then joints), joint legs, a cost override, an open.
+# The second base session of tests/authoring/test_answers_fuzz.py.
+- rt
+- deg
+- edo
+- ""
+- P
+- 0.3 -0.2 0.05
+- ""
+- ""
+- s
+- a pass
+- relevant_trajectory
+- "2"
+- location
+- P
+- 0 0 0.1
+- joints
+- 0 10 20 0 30 0
+- previous
+- "0.5"
+- ""
+- joint
+- robot_trajectory_non_restrictive
+- alert.dist=0.2
+- w
+- ""
+- tool_operation
+- open
+- "60"
+- robot_trajectory_restrictive
+- ""
+- ""
