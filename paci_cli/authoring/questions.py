@@ -49,7 +49,11 @@ class PromptAsker:
             problem = check(answer or default) if check is not None else None
             return True if problem is None else problem
 
-        answer = str(questionary.text(prompt, default=default, validate=validate).unsafe_ask())
+        # checked on Enter only: some checks read files or load a robot model
+        question = questionary.text(
+            prompt, default=default, validate=validate, validate_while_typing=False
+        )
+        answer = str(question.unsafe_ask())
         return answer or default
 
     def choice(self, prompt: str, choices: list[str], default: str | None = None) -> str:
@@ -65,6 +69,7 @@ class PromptAsker:
                 choices=choices,
                 default=default or "",
                 validate=validate,
+                validate_while_typing=False,
             ).unsafe_ask()
         )
 

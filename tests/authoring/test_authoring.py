@@ -210,3 +210,18 @@ def test_segments_prints_the_resolved_table_as_json() -> None:
     assert rows[0]["id"] == "approach-A"
     assert rows[0]["plan"]["goal"]["location"] == "D"
     assert rows[1]["behavior"]["kind"] == "robot_trajectory_restrictive"  # inherited from A
+
+
+def test_a_bad_answer_at_the_terminal_is_refused_and_asked_again(tmp_path: Path) -> None:
+    child = spawn("new task.yaml", tmp_path)
+    for prompt, text in SESSION:
+        if prompt == "approach: acceleration scale":
+            type_answer(child, prompt, "fast")
+            child.expect_exact("a number in (0, 1]")
+            child.send("\x15" + text + "\r")
+            continue
+        type_answer(child, prompt, text)
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    assert (tmp_path / "task.yaml").read_text() == GOLDEN.read_text()
