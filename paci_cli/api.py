@@ -209,13 +209,15 @@ def robot_for_plan(plan: Plan, display: str) -> Any:
 
 def run_plan_files(
     plan_path: Path,
-    trace_path: Path,
+    trace_path: Path | None,
     out: Path | None,
     options: Any = None,
     sensor_options: Any = None,
     on_cycle: Any = None,
 ) -> Any:
     """Run a plan file against a trace file; write the run directory ``out`` when given.
+
+    Without a trace (``trace_path`` ``None``) the cell is empty: no person is sensed.
 
     Returns:
         The :class:`paci_cli.run.loop.RunResult`.
@@ -230,7 +232,12 @@ def run_plan_files(
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
-    trace = load_trace(trace_path, str(trace_path))
+    if trace_path is None:
+        from paci_cli.human.trace import HumanTrace
+
+        trace = HumanTrace(parts={}, events=[], duration=0.0, source="")
+    else:
+        trace = load_trace(trace_path, str(trace_path))
     recorder = RunRecorder(out, robot.joint_names) if out is not None else None
     return simulate(
         plan, robot, trace, sensor_options or SensorOptions(), options, recorder, on_cycle
@@ -441,6 +448,8 @@ def make_report(
     if len(set(names)) != len(names):  # runs of the same folder name in different places
         for k, d in enumerate(data):
             d.name = f"{k + 1}-{d.name}"
+    if segment is not None:
+        figures.check_segment(data, segment)  # before anything is written
     out.mkdir(parents=True, exist_ok=True)
     images = [figures.cumulative_time(data, out / "cumulative_time.png")]
     chosen = segment or figures.busiest_segment(data)
@@ -456,7 +465,7 @@ def make_report(
         robot = robot_for_plan(plan, str(plan_path))
         for d in data:
             replays.append(replay_html(d, plan, robot, out / f"replay_{d.name}.html"))
-    page = index_html(data, images, replays, out / "index.html")
+    page = index_html(data, images, replays, out / "index.html", chosen)
     return [*images, *replays, page]
 
 
@@ -573,82 +582,14 @@ def send_to_edo(
 def check_hov(
     plan_path: Path, segment: str, traces: list[Path], confirm_after: float = 2.0, seed: int = 0
 ) -> list[dict[str, Any]]:
-    """Run every candidate of an occupancy segment against traces; compare with the prediction.
+    """Simulate every candidate of an occupancy segment against held-out traces.
 
-    Each feasible candidate's trajectory replaces the segment's in the plan, the whole plan
-    runs against every trace (traces not used to build the volumes), and the segment's mean
-    simulated duration is set against the candidate's expected time T + π D.
-
-    Returns:
-        One row per candidate: threshold, predicted, simulated mean, error, chosen, best.
+    See :func:`paci_cli.run.occupancy_check.check_candidates`.
     """
-    from paci_cli.backends.sim import SimBackend
-    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
     from paci_cli.human.trace import load_trace
-    from paci_cli.run.loop import RunOptions, run_plan
+    from paci_cli.run.occupancy_check import check_candidates
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
-    target = next((s for s in plan.segments if s.id == segment), None)
-    if target is None or not target.candidates:
-        raise UserError(
-            f"no occupancy segment {segment!r}",
-            [
-                Diagnostic(
-                    str(plan_path),
-                    0,
-                    0,
-                    "run-option",
-                    f"the plan has no human_occupancy_volumes segment {segment!r}",
-                )
-            ],
-        )
     loaded = [load_trace(t, str(t)) for t in traces]
-    rows = []
-    for candidate in target.candidates:
-        if not candidate.feasible or candidate.trajectory is None:
-            continue
-        swapped = plan.model_copy(
-            update={
-                "segments": [
-                    s.model_copy(
-                        update={
-                            "trajectory": candidate.trajectory,
-                            "nominal_duration": candidate.duration,
-                        }
-                    )
-                    if s.id == segment
-                    else s
-                    for s in plan.segments
-                ]
-            }
-        )
-        durations = []
-        for k, trace in enumerate(loaded):
-            result = run_plan(
-                swapped,
-                robot,
-                EmulatedSensor(trace, SensorOptions(seed=seed + k)),
-                trace.estops(),
-                trace.confirms(),
-                SimBackend(),
-                RunOptions(seed=seed + k, confirm_after=confirm_after),
-            )
-            durations += [s.duration for s in result.summary.segments if s.id == segment]
-        simulated = sum(durations) / len(durations) if durations else float("nan")
-        rows.append(
-            {
-                "threshold": candidate.threshold,
-                "predicted": candidate.expected,
-                "nominal": candidate.duration,
-                "simulated": round(simulated, 4),
-                "error": round(abs(candidate.expected - simulated) / simulated, 4)
-                if durations
-                else None,
-                "chosen": candidate.chosen,
-            }
-        )
-    best = min(rows, key=lambda r: float(r["simulated"] or 0.0)) if rows else None
-    for row in rows:
-        row["best"] = row is best
-    return rows
+    return check_candidates(plan, robot, segment, loaded, confirm_after, seed, str(plan_path))

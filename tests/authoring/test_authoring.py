@@ -77,6 +77,7 @@ def type_answer(child: pexpect.spawn, prompt: str, text: str) -> None:
     child.send("\x15" + text + "\r")
 
 
+@pytest.mark.slow
 def test_new_session_in_a_terminal_writes_the_golden_file(tmp_path: Path) -> None:
     child = spawn("new task.yaml", tmp_path)
     for prompt, text in SESSION:
@@ -95,6 +96,7 @@ def test_answers_file_takes_the_same_path_as_the_prompts(tmp_path: Path) -> None
     assert (tmp_path / "task.yaml").read_text() == GOLDEN.read_text()
 
 
+@pytest.mark.slow
 def test_ctrl_c_mid_session_leaves_no_file(tmp_path: Path) -> None:
     child = spawn("new task.yaml", tmp_path)
     stop = [prompt for prompt, _ in SESSION].index("approach: goal: offset")
@@ -212,6 +214,7 @@ def test_segments_prints_the_resolved_table_as_json() -> None:
     assert rows[1]["behavior"]["kind"] == "robot_trajectory_restrictive"  # inherited from A
 
 
+@pytest.mark.slow
 def test_a_bad_answer_at_the_terminal_is_refused_and_asked_again(tmp_path: Path) -> None:
     child = spawn("new task.yaml", tmp_path)
     for prompt, text in SESSION:
