@@ -132,6 +132,8 @@ def edited_text(text: str, old: dict[str, Any], new: dict[str, Any]) -> str:
     """
     if old == new:
         return text
+    crlf = "\r\n" in text  # a Windows file stays one
+    text = text.replace("\r\n", "\n")
     _, indent, offset = load_yaml_guess_indent(text)
     yaml = YAML(typ="rt")
     yaml.preserve_quotes = True
@@ -141,9 +143,10 @@ def edited_text(text: str, old: dict[str, Any], new: dict[str, Any]) -> str:
         mapping=max(2, (indent or 2) - (offset or 0)), sequence=indent or 2, offset=offset or 0
     )
     document = yaml.load(text)
-    if not isinstance(document, CommentedMap):
+    if not isinstance(document, CommentedMap):  # pragma: no cover - paci's loader said mapping
         raise ValueError("the task file is not a mapping")
     apply_changes(document, old, new)
     out = io.StringIO()
     yaml.dump(document, out)
-    return out.getvalue()
+    result = out.getvalue()
+    return result.replace("\n", "\r\n") if crlf else result

@@ -135,8 +135,19 @@ def _keep_layout(text: str, own: object, edited: dict[str, object]) -> str:
 
     if not isinstance(own, dict):
         return dump_task(edited)
+    from ruamel.yaml.error import YAMLError
+
     kept = {k: own[k] for k in ("units",) if k in own and k not in edited}  # derived() omits it
-    return edited_text(text, own, {**edited, **kept})
+    try:
+        return edited_text(text, own, {**edited, **kept})
+    except (YAMLError, ValueError) as exc:  # a file ruamel cannot round-trip: write it anew
+        import sys
+
+        print(
+            f"warning: the file's layout could not be kept ({exc}); it is written anew",
+            file=sys.stderr,
+        )
+        return dump_task(edited)
 
 
 @boundary

@@ -112,3 +112,10 @@ def test_modifying_a_segment_keeps_the_behaviour_fields_it_does_not_ask(tmp_path
     result = runner.invoke(app, ["edit", str(text), "--answers", str(path)])
     assert result.exit_code == 0, result.output
     assert text.read_text() == before
+
+
+def test_a_windows_file_keeps_its_line_ends() -> None:
+    text = "# cell\r\nversion: 1\r\nname: t\r\ndescription: a cell\r\n"
+    old = yaml.safe_load(text)
+    after = edited_text(text, old, {**old, "description": "two cells"})
+    assert after == "# cell\r\nversion: 1\r\nname: t\r\ndescription: two cells\r\n"
