@@ -108,7 +108,8 @@ class KindInfo:
 
 
 def list_kinds() -> list[KindInfo]:
-    """Every registered technique, behaviour, controller and robot model."""
+    """Every registered technique, behaviour, controller, robot model and robot backend."""
+    from paci_cli.backends import BACKENDS, backend_options, discover
     from paci_cli.behaviors import BEHAVIORS
     from paci_cli.controllers import CONTROLLERS
     from paci_cli.robots import BUILTIN_ROBOTS
@@ -122,6 +123,11 @@ def list_kinds() -> list[KindInfo]:
         ("robot", BUILTIN_ROBOTS),
     ):
         out += [KindInfo(family, e.kind, e.doc) for e in registry]
+    discover()
+    for entry in BACKENDS:
+        options = backend_options(entry.kind)
+        listed = "; options: " + ", ".join(options) if options else ""
+        out.append(KindInfo("backend", entry.kind, entry.doc + listed))
     return out
 
 
@@ -188,26 +194,67 @@ def run_plan_files(
     options: Any = None,
     sensor_options: Any = None,
     on_cycle: Any = None,
+    backend: str = "sim",
+    backend_options: dict[str, str] | None = None,
 ) -> Any:
     """Run a plan file against a trace file; write the run directory ``out`` when given.
+
+    Args:
+        plan_path: the plan file.
+        trace_path: the human trace file.
+        out: the run directory to write, or ``None``.
+        options: the loop's tunables (:class:`paci_cli.run.loop.RunOptions`).
+        sensor_options: the emulated sensor's settings.
+        on_cycle: called after every cycle (live views).
+        backend: the robot backend's kind (``paci kinds`` lists them).
+        backend_options: its options (``--host``, ``--port``, ``--backend-option``).
 
     Returns:
         The :class:`paci_cli.run.loop.RunResult`.
 
     Raises:
         PlanFileError, TraceFileError: bad inputs (nothing is run).
+        BackendError: no such backend, bad options, or the robot refused to start (nothing
+            is written).
     """
-    from paci_cli.human.sensor import SensorOptions
+    import numpy as np
+
+    from paci_cli.backends import create_backend
+    from paci_cli.backends.base import BackendContext
+    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
     from paci_cli.human.trace import load_trace
-    from paci_cli.run.loop import simulate
+    from paci_cli.run.loop import run_plan
     from paci_cli.run.recorder import RunRecorder
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
     trace = load_trace(trace_path, str(trace_path))
+    limits = plan.robot.limits
+    context = BackendContext(
+        tuple(plan.robot.joint_names),
+        tuple(limits.lower),
+        tuple(limits.upper),
+        tuple(limits.velocity),
+        tuple(limits.acceleration),
+        out,
+    )
+    robot_backend = create_backend(backend, backend_options or {}, context)
+    try:
+        robot_backend.connect(np.array(plan.robot.home))
+    except BaseException:
+        robot_backend.close()
+        raise
     recorder = RunRecorder(out, robot.joint_names) if out is not None else None
-    return simulate(
-        plan, robot, trace, sensor_options or SensorOptions(), options, recorder, on_cycle
+    return run_plan(
+        plan,
+        robot,
+        EmulatedSensor(trace, sensor_options or SensorOptions()),
+        trace.estops(),
+        trace.confirms(),
+        robot_backend,
+        options,
+        recorder,
+        on_cycle,
     )
 
 
@@ -437,90 +484,76 @@ def send_to_edo(
         host: the robot's address (ignored with ``dry_run``).
         port: its rosbridge port.
         plan_path: the plan of a run directory.
-        speed: the robot's speed override [%].
+        speed: the plan's timing [%] (each move's override follows its planned time).
         segments: ``A..B`` (ids or 1-based indices), or all.
-        resolution: joint waypoints per motion.
+        resolution: joint waypoints per motion at least (more keep them 0.25 s apart and
+            the chords within 5 mm of the path).
         record: where to write every frame sent and received (JSON lines).
-        dry_run: connect to nothing (a simulated, always-acknowledging robot).
+        dry_run: connect to nothing (a scripted, always-acknowledging robot).
         confirm: called at each wait with its message; returns when the operator confirmed.
         before_moving: called with the number of steps once they are checked, before the first
             command (the CLI's confirmation prompt).
         heartbeat: arm the robot's watchdog while streaming.
         on_step: called after each step with (done, total, step).
-        options: client timeouts and window.
+        options: client timeouts and window (:class:`paci_cli.edo.client.EdoOptions`).
         timeline: receives the (ack/publish, time) events of the stream (benchmarks).
 
     Raises:
         EdoError: the stream was refused or failed (a cancel was sent).
     """
-    import time as _time
+    from paci_cli.edo.client import EdoOptions
+    from paci_cli.edo.protocol import EdoError
+    from paci_cli.edo.stream import SendOptions, stream
+    from paci_cli.send.stream import Sampling, check, from_plan, from_run, select
 
-    from paci_cli.backends.edo import (
-        DryRunTransport,
-        EdoClient,
-        EdoError,
-        EdoOptions,
-        Heartbeat,
-        Recorder,
-        RoslibpyTransport,
-    )
-    from paci_cli.send.stream import check, from_plan, from_run, select
-
+    settings = SendOptions(host, port, speed, record, dry_run, heartbeat, options or EdoOptions())
     if source.is_dir():
         if plan_path is None:
             raise EdoError("a run directory needs its plan: give --plan")
         plan = read_plan(plan_path, str(plan_path))
-        steps = from_run(source, plan, select(plan, segments), resolution)
+        display = str(plan_path)
     else:
         plan = read_plan(source, str(source))
-        steps = from_plan(plan, select(plan, segments), resolution)
-    if not 1 <= speed <= 100:
-        raise EdoError(f"--speed {speed}: the override is a percentage, 1..100")
+        display = str(source)
+    robot = robot_for_plan(plan, display)
+
+    def tool(q: Any) -> tuple[float, float, float]:
+        import numpy as np
+
+        x, y, z = robot.tool_pose(np.asarray(q, dtype=float)).translation
+        return (float(x), float(y), float(z))
+
+    sampling = Sampling(resolution=resolution, tool=tool)
+    chosen = select(plan, segments)
+    if source.is_dir():
+        steps = from_run(source, plan, chosen, sampling)
+    else:
+        steps = from_plan(plan, chosen, sampling)
     check(steps, plan)
     if before_moving is not None:
         before_moving(len(steps))
-    recorder = Recorder(record)
-    transport = (
-        DryRunTransport(recorder) if dry_run else RoslibpyTransport(host or "", port, recorder)
-    )
-    client = EdoClient(transport, options or EdoOptions())
-    sent = 0
-    sleep = (lambda _s: None) if dry_run else _time.sleep
-    ask = confirm or (lambda _m: None)
-    try:
-        client.connect()
-        beat = Heartbeat(transport) if heartbeat and not dry_run else None
-        if beat is not None:
-            beat.__enter__()
-        try:
-            for index, step in enumerate(steps):
-                if step.kind == "move":
-                    client.move(list(step.joints_deg), step.duration, step.fly, speed)
-                elif step.kind == "gripper":
-                    client.finish()
-                    client.move([], step.duration, False, speed, gripper_mm=step.width_mm)
-                elif step.kind == "wait":
-                    client.finish()
-                    ask(step.message)
-                else:
-                    client.finish()
-                    sleep(step.duration)
-                sent += 1
-                if on_step is not None:
-                    on_step(index + 1, len(steps), step)
-            client.finish()
-        finally:
-            if beat is not None:
-                beat.__exit__(None, None, None)
-    except BaseException:
-        client.cancel()
-        raise
-    finally:
-        client.close()
-        recorder.save()
-        if timeline is not None:
-            timeline.extend(client.timeline)
-    return sent
+    return stream(steps, plan.robot.limits.velocity, settings, confirm, on_step, timeline)
+
+
+def init_edo(
+    host: str | None,
+    port: int = 9090,
+    record: Path | None = None,
+    dry_run: bool = False,
+    before_calibrating: Callable[[str], None] | None = None,
+    on_step: Callable[[str], None] | None = None,
+    options: Any = None,
+) -> list[str]:
+    """Bring an e.DO to CALIBRATED (init, brake release, calibration); return the steps taken.
+
+    Raises:
+        EdoError: a step failed (its message says which and why).
+    """
+    from paci_cli.edo.client import EdoOptions
+    from paci_cli.edo.stream import SendOptions, run_init
+
+    settings = SendOptions(host, port, 100, record, dry_run, False, options or EdoOptions())
+    return run_init(settings, before_calibrating, on_step)
 
 
 def check_hov(

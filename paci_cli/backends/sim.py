@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import ClassVar
+
 import numpy as np
 
+from paci_cli.backends.base import BackendContext, JointFeedback
 from paci_cli.kin.robot import FloatArray
 
 
 class SimBackend:
     """Kinematic simulation: the commanded position is the measured one; simulated clock."""
 
+    OPTIONS: ClassVar[dict[str, str]] = {}
     realtime = False
 
     def __init__(self) -> None:
@@ -18,6 +23,16 @@ class SimBackend:
         self.alerting = False
         self.commands = 0
 
+    @classmethod
+    def from_options(cls, options: Mapping[str, str], context: BackendContext) -> SimBackend:
+        """A fresh simulation (it takes no options)."""
+        if options:
+            raise ValueError(f"the sim backend takes no options (got {', '.join(options)})")
+        return cls()
+
+    def connect(self, q: FloatArray) -> None:
+        """Nothing to connect."""
+
     def start(self, q: FloatArray) -> None:
         """Place the robot at ``q`` [rad]."""
         self.q = np.array(q, dtype=float)
@@ -25,6 +40,14 @@ class SimBackend:
     def read_state(self) -> FloatArray:
         """The configuration last commanded [rad]."""
         return self.q
+
+    def read_feedback(self) -> JointFeedback:
+        """The configuration last commanded, stamped with the number of commands."""
+        return JointFeedback(self.q, float(self.commands), 0.0)
+
+    def fault(self) -> str | None:
+        """A simulation never faults."""
+        return None
 
     def write_command(self, q: FloatArray, qd: FloatArray) -> None:
         """Move to ``q`` [rad] at once."""

@@ -20,6 +20,16 @@ def _behaviors(values: list[str]) -> dict[str, str]:
     return out
 
 
+def _backend_options(values: list[str]) -> dict[str, str]:
+    out = {}
+    for value in values:
+        key, sep, text = value.partition("=")
+        if not sep or not key:
+            raise typer.BadParameter(f"expected KEY=VALUE, got {value!r}")
+        out[key.strip()] = text.strip()
+    return out
+
+
 @boundary
 def run(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
@@ -33,7 +43,17 @@ def run(
         float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
     ] = None,
     seed: Annotated[int, typer.Option(help="Seed of the sensor noise and online planners.")] = 0,
-    backend: Annotated[str, typer.Option(help="Robot backend.")] = "sim",
+    backend: Annotated[
+        str, typer.Option(help="Robot backend (paci kinds lists them with their options).")
+    ] = "sim",
+    host: Annotated[
+        str | None, typer.Option(help="The robot's address (backends that connect, e.g. edo).")
+    ] = None,
+    port: Annotated[int | None, typer.Option(help="The robot's port (edo: rosbridge).")] = None,
+    backend_option: Annotated[
+        list[str] | None,
+        typer.Option("--backend-option", "-B", help="KEY=VALUE: a backend option (repeatable)."),
+    ] = None,
     behavior: Annotated[
         list[str] | None,
         typer.Option("--behavior", help="SEGMENT=BEHAVIOR: run a segment with another behaviour."),
@@ -54,21 +74,15 @@ def run(
 ) -> None:
     """Execute a plan against a human trace; write summary.json, events.jsonl, telemetry.csv."""
     from paci_cli.api import run_plan_files
-    from paci_cli.backends import BACKENDS
     from paci_cli.cli.render import print_run_table
-    from paci_cli.errors import Diagnostic, UserError
     from paci_cli.human.sensor import SensorOptions
     from paci_cli.run.loop import RunOptions
 
-    if backend not in BACKENDS:
-        raise UserError(
-            f"unknown backend {backend!r}",
-            [
-                Diagnostic(
-                    "--backend", 0, 0, "run-option", f"backends: {', '.join(BACKENDS.kinds())}"
-                )
-            ],
-        )
+    settings = _backend_options(backend_option or [])
+    if host is not None:
+        settings["host"] = host
+    if port is not None:
+        settings["port"] = str(port)
 
     def enter(message: str) -> None:
         input(f"[wait] {message} — press ENTER to continue ")
@@ -92,12 +106,14 @@ def run(
 
     console = Console(stderr=True)
     if quiet or not console.is_terminal:
-        result = run_plan_files(plan, human, out, options, sensor)
+        result = run_plan_files(plan, human, out, options, sensor, None, backend, settings)
     else:
         from paci_cli.cli.render import LiveRunView
 
         with LiveRunView(console) as view:
-            result = run_plan_files(plan, human, out, options, sensor, on_cycle=view.update)
+            result = run_plan_files(
+                plan, human, out, options, sensor, view.update, backend, settings
+            )
     if not quiet:
         print_run_table(result.summary)
         print(

@@ -284,10 +284,13 @@ def run_plan(
                     recorder.sample(t, reading.names, reading.capsules)
             q = backend.read_state()
             distance = query.distance(q)
+            robot_fault = backend.fault()  # backend contract: link, feedback, robot state
             if failsafe_reason is None:
                 cause = None
                 if t >= first_estop:
                     cause = "emergency stop (estop event)"
+                elif robot_fault is not None:
+                    cause = f"robot fault: {robot_fault}"
                 elif reading.fault is not None:
                     cause = f"sensor fault: {reading.fault}"
                     context.emit("sensor_fault", t, current.segment.id, detail=reading.fault)

@@ -1,21 +1,55 @@
 """The e.DO command stream of a plan (nominal) or of a run (what the controllers did).
 
-A motion segment becomes ``resolution`` joint waypoints blended with the fly delay, the last
-one stopping at its target; a run's stops become a stop and a dwell where the robot stood;
-tool segments become gripper moves (mm); waits wait for ENTER or for the run's recorded
-confirmation time. Every target is checked against the joint limits before anything is sent.
+A motion segment becomes joint waypoints blended with the fly delay, the last one stopping at
+its target: at least ``resolution`` of them, at most ``max_gap`` apart in planned time, and
+as many more as keep the straight joint-space chord between two waypoints within
+``tolerance`` of the path's tool positions (a detour arrives where the controller chose).
+A run's stops become a stop and a dwell where the robot stood; tool segments become gripper
+moves (mm); waits wait for ENTER or for the run's recorded confirmation time. The stream
+starts by commanding the gripper to the plan's starting width. Every target is checked
+against the joint limits before anything is sent.
 """
 
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
-from paci_cli.backends.edo import EdoError, degrees
+from paci_cli.edo.protocol import EdoError, degrees
 from paci_cli.plan.model import Plan
+
+ToolPosition = Callable[[Sequence[float]], tuple[float, float, float]]
+"""Tool position [m] in the base frame of a configuration [rad]."""
+
+
+@dataclass(frozen=True)
+class Sampling:
+    """How a path becomes waypoints.
+
+    Attributes:
+        resolution: waypoints per motion at least.
+        max_gap: planned time between two waypoints at most [s].
+        tolerance: the chord between two waypoints stays this close to the path's tool
+            positions [m] (checked when ``tool`` is given).
+        tool: forward kinematics of the tool, or ``None`` to skip the chord check.
+    """
+
+    resolution: int = 5
+    max_gap: float = 0.25
+    tolerance: float = 0.005
+    tool: ToolPosition | None = None
+
+    def __post_init__(self) -> None:
+        if self.resolution < 1:
+            raise ValueError("resolution must be at least 1")
+        if not self.max_gap > 0 or not self.tolerance > 0:
+            raise ValueError("max_gap and tolerance must be positive")
 
 
 class Step(NamedTuple):
@@ -64,23 +98,71 @@ def select(plan: Plan, spec: str | None) -> list[str]:
     return ids[a : b + 1]
 
 
+def _deviation(q: list[list[float]], a: int, b: int, tool: ToolPosition) -> tuple[float, int]:
+    """Largest distance [m] of the path's tool positions from the chord a→b, and where."""
+    worst, where = 0.0, a
+    qa, qb = q[a], q[b]
+    for k in range(a + 1, b):
+        s = (k - a) / (b - a)
+        chord = tool([x + s * (y - x) for x, y in zip(qa, qb, strict=True)])
+        here = tool(q[k])
+        d = math.dist(chord, here)
+        if d > worst:
+            worst, where = d, k
+    return worst, where
+
+
 def _waypoints(
-    q: list[list[float]], t: list[float], resolution: int
+    q: list[list[float]], t: list[float], sampling: Sampling
 ) -> list[tuple[list[float], float]]:
     n = len(q)
     if n < 2:
         return []
-    picks = sorted({round(k * (n - 1) / resolution) for k in range(1, resolution + 1)})
+    picks = {round(k * (n - 1) / sampling.resolution) for k in range(1, sampling.resolution + 1)}
+    previous = 0
+    for k in sorted(picks):  # no two waypoints more than max_gap apart
+        while t[k] - t[previous] > sampling.max_gap + 1e-9:
+            nxt = previous + 1
+            while nxt + 1 < k and t[nxt + 1] - t[previous] <= sampling.max_gap + 1e-9:
+                nxt += 1
+            picks.add(nxt)
+            previous = nxt
+        previous = k
+    if sampling.tool is not None:  # split chords that leave the path until all are close
+        ordered = sorted({0, *picks})
+        stack = list(itertools.pairwise(ordered))
+        while stack:
+            a, b = stack.pop()
+            if b - a < 2:
+                continue
+            worst, where = _deviation(q, a, b, sampling.tool)
+            if worst > sampling.tolerance:
+                picks.add(where)
+                stack += [(a, where), (where, b)]
     out, previous = [], 0
-    for k in picks:
+    for k in sorted(picks):
         out.append((q[k], t[k] - t[previous]))
         previous = k
     return out
 
 
-def from_plan(plan: Plan, segments: list[str], resolution: int) -> list[Step]:
+def _start_width(plan: Plan, first_segment: str) -> list[Step]:
+    """The gripper commanded to the width the plan assumes at the first chosen segment."""
+    gripper = plan.robot.gripper
+    if gripper is None:
+        return []
+    width = gripper.initial_width
+    for segment in plan.segments:
+        if segment.id == first_segment:
+            break
+        if segment.tool is not None and segment.tool.width_after is not None:
+            width = segment.tool.width_after
+    return [Step("gripper", first_segment, duration=0.0, width_mm=round(width * 1000, 3))]
+
+
+def from_plan(plan: Plan, segments: list[str], sampling: Sampling) -> list[Step]:
     """The nominal stream of the chosen segments."""
-    steps: list[Step] = []
+    steps: list[Step] = _start_width(plan, segments[0]) if segments else []
     for segment in plan.segments:
         if segment.id not in segments:
             continue
@@ -99,7 +181,7 @@ def from_plan(plan: Plan, segments: list[str], resolution: int) -> list[Step]:
             )
         else:
             tr = segment.trajectory
-            points = _waypoints(tr.q, tr.t, resolution)
+            points = _waypoints(tr.q, tr.t, sampling)
             for k, (q, dt) in enumerate(points):
                 steps.append(
                     Step("move", segment.id, tuple(degrees(q)), dt, fly=k < len(points) - 1)
@@ -107,7 +189,7 @@ def from_plan(plan: Plan, segments: list[str], resolution: int) -> list[Step]:
     return steps
 
 
-def from_run(run_dir: Path, plan: Plan, segments: list[str], resolution: int) -> list[Step]:
+def from_run(run_dir: Path, plan: Plan, segments: list[str], sampling: Sampling) -> list[Step]:
     """What the run did: its commanded path, stopping and dwelling where it stopped."""
     try:
         summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
@@ -121,7 +203,7 @@ def from_run(run_dir: Path, plan: Plan, segments: list[str], resolution: int) ->
         )
     joints = [k for k in rows[0] if k.startswith("q")] if rows else []
     by_id = {s.id: s for s in plan.segments}
-    steps: list[Step] = []
+    steps: list[Step] = _start_width(plan, segments[0]) if segments else []
     for seg in summary["segments"]:
         if seg["id"] not in segments:
             continue
@@ -159,21 +241,21 @@ def from_run(run_dir: Path, plan: Plan, segments: list[str], resolution: int) ->
                 stretch.append(r)
             else:
                 if stretch:
-                    steps += _stretch(stretch, joints, resolution, seg["id"])
+                    steps += _stretch(stretch, joints, sampling, seg["id"])
                     stretch = []
                 if stopped_since is None:
                     stopped_since = float(r["time"])
         if stretch:
-            steps += _stretch(stretch, joints, resolution, seg["id"])
+            steps += _stretch(stretch, joints, sampling, seg["id"])
     return steps
 
 
 def _stretch(
-    rows: list[dict[str, str]], joints: list[str], resolution: int, segment: str
+    rows: list[dict[str, str]], joints: list[str], sampling: Sampling, segment: str
 ) -> list[Step]:
     q = [[float(r[j]) for j in joints] for r in rows]
     t = [float(r["time"]) for r in rows]
-    points = _waypoints(q, t, resolution)
+    points = _waypoints(q, t, sampling)
     return [
         Step("move", segment, tuple(degrees(p)), dt, fly=k < len(points) - 1)
         for k, (p, dt) in enumerate(points)
