@@ -93,6 +93,14 @@ class RobotBackend(Protocol):
         """Command the joint position [rad] (and velocity [rad/s]) for this cycle."""
         ...
 
+    def ready(self) -> bool:
+        """True when the robot has done what it was commanded (arm and gripper at rest).
+
+        A segment ends only when its trajectory is done and the backend is ready (paper §4:
+        the next segment starts when the previous one has reported completion).
+        """
+        ...
+
     def stop(self) -> None:
         """Stop now (the loop has already decelerated within limits)."""
         ...

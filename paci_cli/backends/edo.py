@@ -270,6 +270,11 @@ class EdoBackend:
         self.moves_sent += 1
         return True
 
+    def ready(self) -> bool:
+        """Every move sent has been executed (the arm at its last target, the gripper done)."""
+        with self.client.lock:
+            return not self.client.pending
+
     def stop(self) -> None:
         """Cancel the robot's queue (it decelerates on its own) and send nothing more."""
         self._cancel()

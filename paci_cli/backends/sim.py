@@ -54,6 +54,10 @@ class SimBackend:
         self.q = q
         self.commands += 1
 
+    def ready(self) -> bool:
+        """Always: a kinematic robot is where it was commanded."""
+        return True
+
     def stop(self) -> None:
         """Nothing to do: a kinematic robot is where it was commanded."""
 

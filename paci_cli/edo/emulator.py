@@ -13,7 +13,8 @@ per queued move, then {2,60}) and is ignored while BRAKED; jogs run toward the s
 stop 0.15 s after the last refresh; the opt-in heartbeat brakes after a silent second. Frames
 are checked like ROS 1 rosbridge: a message with a field its type lacks (``payload`` before
 edo_core_msgs 3.1.2) or of the wrong type is refused with a status error; missing fields take
-their defaults. Needs the ``websockets`` package (``pip install 'paci[emulator]'``).
+their defaults. The arm's motion is :mod:`paci_cli.edo.motion`, the field checks
+:mod:`paci_cli.edo.schema`. Needs the ``websockets`` package (``pip install 'paci[emulator]'``).
 """
 
 from __future__ import annotations
@@ -21,7 +22,6 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import json
-import math
 import threading
 from collections import deque
 from collections.abc import Callable
@@ -29,83 +29,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from paci_cli.edo import protocol as p
+from paci_cli.edo.motion import BUFFER, Motion, Queued
+from paci_cli.edo.schema import MOVEMENT_COMMAND, PAYLOAD, SCHEMAS, check_fields, with_defaults
 
-POSE = {k: float for k in ("x", "y", "z", "a", "e", "r")}
-POINT: dict[str, Any] = {
-    "data_type": int,
-    "cartesian_data": {**POSE, "config_flags": str},
-    "joints_mask": int,
-    "joints_data": list,
-}
-MOVEMENT_COMMAND: dict[str, Any] = {
-    "move_command": int,
-    "move_type": int,
-    "ovr": int,
-    "delay": int,
-    "remote_tool": int,
-    "cartesian_linear_speed": float,
-    "target": POINT,
-    "via": POINT,
-    "tool": POSE,
-    "frame": POSE,
-}
-PAYLOAD = {k: float for k in ("mass", "x", "y", "z", "xx", "yy", "zz", "xy", "xz", "yz")}
-SCHEMAS: dict[str, dict[str, Any]] = {
-    "edo_core_msgs/JointInit": {"mode": int, "joints_mask": int, "reduction_factor": float},
-    "edo_core_msgs/JointReset": {
-        "joints_mask": int,
-        "disengage_steps": int,
-        "disengage_offset": float,
-    },
-    "edo_core_msgs/JointCalibration": {"joints_mask": int},
-    "std_msgs/Bool": {"data": bool},
-    "std_msgs/Int8": {"data": int},
-}
-#: Speed [deg/s, mm/s] and acceleration [deg/s², mm/s²] limits: robots/edo/model.py, gripper 40.
-SPEED = (22.8, 22.8, 22.8, 33.6, 33.6, 33.6, 40.0)
-ACCELERATION = (45.6, 45.6, 45.6, 67.2, 67.2, 67.2, 80.0)
-STROKE = (179.0, 99.0, 99.0, 179.0, 103.5, 179.0)
-GRIPPER_STROKE = (-10.0, 81.0)
 UNCALIBRATED_FLAG = 1 << 7
-
-
-def check_fields(message: Any, spec: dict[str, Any], path: str = "") -> list[str]:
-    """Problems ROS 1 rosbridge would refuse: unknown fields and wrong types (missing is fine)."""
-    if not isinstance(message, dict):
-        return [f"{path or 'msg'}: not a message"]
-    problems = [f"{path}{k}: no such field" for k in message if k not in spec]
-    for key, kind in spec.items():
-        if key not in message:
-            continue
-        value = message[key]
-        if isinstance(kind, dict):
-            problems += check_fields(value, kind, f"{path}{key}.")
-        elif kind is float and (isinstance(value, bool) or not isinstance(value, (int, float))):
-            problems.append(f"{path}{key}: not a number")
-        elif kind is int and (isinstance(value, bool) or not isinstance(value, int)):
-            problems.append(f"{path}{key}: not an integer")
-        elif kind is bool and not isinstance(value, bool):
-            problems.append(f"{path}{key}: not a bool")
-        elif kind in (str, list) and not isinstance(value, kind):
-            problems.append(f"{path}{key}: not a {kind.__name__}")
-    return problems
-
-
-def _with_defaults(message: dict[str, Any], spec: dict[str, Any]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for key, kind in spec.items():
-        if isinstance(kind, dict):
-            out[key] = _with_defaults(message.get(key) or {}, kind)
-        else:
-            out[key] = message.get(key, kind())
-    return out
-
-
-@dataclass
-class _Queued:
-    target: list[float]
-    delay: int
-    ovr: int
 
 
 @dataclass
@@ -151,11 +78,7 @@ class Emulator:
     def __post_init__(self) -> None:
         self.changed = threading.Condition()
         self.calibrated = self.state in (p.CALIBRATED, p.MOVING)
-        self.queue: deque[_Queued] = deque()
-        self.speed = 0.0  # along the queued path, in fractions of full speed
-        self.velocity = [0.0] * 7
-        self.dwell_until: float | None = None
-        self.jog: tuple[tuple[float, ...], float, float] | None = None  # values, ovr, until
+        self.arm = Motion(self.joints)
         self.heartbeat_until: float | None = None
         self.sockets: dict[Any, set[str]] = {}
 
@@ -234,6 +157,11 @@ class Emulator:
             await asyncio.sleep(self.state_period)
 
     # -- motion (outside the receive loop) ---------------------------------------------
+    @property
+    def queue(self) -> deque[Queued]:
+        """The moves the arm has accepted and not finished."""
+        return self.arm.queue
+
     async def _motion(self) -> None:
         last = self.loop.time()
         while True:
@@ -243,93 +171,26 @@ class Emulator:
             if self.heartbeat_until is not None and now > self.heartbeat_until:
                 self.heartbeat_until = None
                 self._brake()
-            if self.jog is not None:
-                self._jog_step(now, dt)
-            elif self.queue:
-                await self._move_step(now, dt)
+            if self.arm.jog_ended(now):
+                self._set_state(p.CALIBRATED)
+            for kind, data in self.arm.step(now, dt):
+                await self._ack(kind, data)
+            if not self.arm.busy and self.state == p.MOVING:
+                self._set_state(p.CALIBRATED)
+            self.joints = self.arm.joints
             if self.keep_trace:
                 self.trace.append((now, list(self.joints)))
             flags = 0 if self.calibrated else UNCALIBRATED_FLAG
             joints = [
                 {"position": q, "velocity": v, "current": 0.0, "commandFlag": flags, "R_jnt": 0.0}
-                for q, v in zip(self.joints, self.velocity, strict=True)
+                for q, v in zip(self.arm.joints, self.arm.velocity, strict=True)
             ]
             await self._send(p.T_JOINTS, {"joints_mask": p.MASK_ALL, "joints": joints})
+            self._notify()
 
     def _brake(self) -> None:
-        self.queue.clear()
-        self.jog = None
-        self.speed, self.velocity = 0.0, [0.0] * 7
+        self.arm.halt()
         self._set_state(p.BRAKED, self.opcode | p.BRAKE_ACTIVE)
-
-    def _norm(self, a: list[float], b: list[float]) -> float:
-        return max(abs(y - x) / v for x, y, v in zip(a, b, SPEED, strict=True))
-
-    async def _move_step(self, now: float, dt: float) -> None:
-        if self.dwell_until is not None:
-            if now < self.dwell_until:
-                return
-            self.dwell_until = None
-            self.queue.popleft()
-            await self._ack(p.EXECUTED, 13)
-            self._after_move()
-            return
-        head = self.queue[0]
-        ovr = head.ovr / 100.0
-        accel = 2.0 * ovr * ovr  # every joint reaches full speed in 0.5 s at 100 %
-        remaining, here = 0.0, self.joints
-        for move in self.queue:  # to the first stop along the blended moves
-            remaining += self._norm(here, move.target)
-            here = move.target
-            if move.delay != p.FLY:
-                break
-        speed = min(self.speed + accel * dt, ovr, math.sqrt(2.0 * accel * remaining))
-        advance = max(speed * dt, 1e-6)
-        start = list(self.joints)
-        while self.queue and advance > 0:
-            move = self.queue[0]
-            length = self._norm(self.joints, move.target)
-            if length > advance:
-                s = advance / length
-                self.joints = [
-                    x + s * (y - x) for x, y in zip(self.joints, move.target, strict=True)
-                ]
-                break
-            advance -= length
-            self.joints = list(move.target)
-            if move.delay not in (p.FLY, p.STOP_AT_TARGET):
-                self.dwell_until = now + move.delay
-                speed = 0.0
-                break
-            self.queue.popleft()
-            await self._ack(p.EXECUTED, 11)
-            if move.delay != p.FLY or not self.queue:
-                speed = 0.0
-                break
-        self.speed = speed
-        self.velocity = [(b - a) / dt for a, b in zip(start, self.joints, strict=True)]
-        self._after_move()
-
-    def _after_move(self) -> None:
-        if not self.queue and self.dwell_until is None and self.state == p.MOVING:
-            self.velocity = [0.0] * 7
-            self._set_state(p.CALIBRATED)
-        self._notify()
-
-    def _jog_step(self, now: float, dt: float) -> None:
-        assert self.jog is not None
-        values, ovr, until = self.jog
-        if now > until:  # JogState: no refresh within 0.15 s
-            self.jog = None
-            self.velocity = [0.0] * 7
-            self._set_state(p.CALIBRATED)
-            return
-        for j, v in enumerate(values[:6]):
-            if abs(v) > 0.01:
-                end = math.copysign(STROKE[j] - 0.1, v)
-                step = math.copysign(min(SPEED[j] * ovr * dt, abs(end - self.joints[j])), v)
-                self.joints[j] += step
-                self.velocity[j] = step / dt
 
     # -- incoming ----------------------------------------------------------------------
     async def _client(self, socket: Any) -> None:
@@ -368,7 +229,7 @@ class Emulator:
             text = f"{topic}: {'; '.join(problems)}"
             await socket.send(json.dumps({"op": "status", "level": "error", "msg": text}))
             return
-        msg = _with_defaults(frame["msg"], schema)
+        msg = with_defaults(frame["msg"], schema)
         if topic == p.T_MOVE:
             await self._move(socket, msg)
         elif topic == p.T_JOG:
@@ -402,7 +263,8 @@ class Emulator:
                 self._set_state(p.CALIBRATED, 0)
         else:
             self.calibrated = True
-            self.joints = [0.0] * 6 + self.joints[6:]  # the zero is where the joints stand
+            self.arm.joints = [0.0] * 6 + self.arm.joints[6:]  # the zero is where they stand
+            self.joints = self.arm.joints
             self._set_state(p.NOT_CALIBRATED, 0)
             await asyncio.sleep(self.state_period)
             self._set_state(p.CALIBRATED, 0)
@@ -411,12 +273,7 @@ class Emulator:
         if self.state not in (p.CALIBRATED, p.JOGGING) or msg["move_command"] != p.JOG:
             return  # a jog stop is not acted on; the timeout ends a jog
         values = tuple(float(v) for v in msg["target"]["joints_data"])
-        moving = [abs(v) for v in values if abs(v) > 0.01]
-        ovr = min(0.5, min(moving) / 100.0) if moving else 0.0
-        until = self.loop.time() + 0.15
-        if self.jog is not None and self.jog[0] != values:
-            self.velocity = [0.0] * 7  # a different refresh stops the arm at once
-        self.jog = (values, ovr, until)
+        self.arm.start_jog(values, self.loop.time())
         self._set_state(p.JOGGING)
 
     async def _move(self, socket: Any, msg: dict[str, Any]) -> None:
@@ -424,13 +281,11 @@ class Emulator:
         if command == p.CANCEL:
             if self.state in (p.CALIBRATED, p.MOVING):
                 await self._ack(p.RECEIVED, 0)
-                for _ in range(max(0, len(self.queue) - 1)):
+                for _ in range(max(0, self.arm.halt() - 1)):  # the moving one just stops
                     await self._ack(p.EXECUTED, p.DROPPED_BY_CANCEL)
-                self.queue.clear()
-                self.dwell_until = None
-                self.speed, self.velocity = 0.0, [0.0] * 7
                 await self._ack(p.EXECUTED, p.CANCEL_DONE)
-                self._after_move()
+                if self.state == p.MOVING:
+                    self._set_state(p.CALIBRATED)
             return  # BRAKED (eDO_core 3.2.0), INIT, NOT_CALIBRATED: ignored
         if self.state not in (p.CALIBRATED, p.MOVING) or command != p.MOVE:
             return  # ignored, no ack (FACTS §5.1)
@@ -447,37 +302,24 @@ class Emulator:
             return
         buffer_full = self.buffer_full_after is not None and n > self.buffer_full_after
         await self._ack(p.RECEIVED, 0)
-        if buffer_full or len(self.queue) >= 5:
+        if buffer_full or len(self.queue) >= BUFFER:
             await self._ack(p.EXECUTED, p.DROPPED_BUFFER_FULL)
             await self._ack(p.BUFFER_FULL, 0)
             return
         if self.error_code is not None:
             await self._ack(p.FAILED, self.error_code)
             return
-        target = self._target(msg)
+        target = self.arm.target(msg)
         if target is None:
             await self._ack(p.FAILED, -51)
             return
-        self.queue.append(_Queued(target, msg["delay"], msg["ovr"] or 100))
+        previous = self.queue[-1].ovr if self.queue else 100  # ovr 0 keeps the previous one
+        self.queue.append(Queued(target, msg["delay"], msg["ovr"] or previous))
         self._set_state(p.MOVING)
         if msg["delay"] == p.FLY and len(self.queue) < 3:
             await self._ack(p.NEED_DATA, 12)
         for kind, data in self.extra_acks.get(n, []):
             await self._ack(kind, data)
-
-    def _target(self, msg: dict[str, Any]) -> list[float] | None:
-        base = list(self.queue[-1].target) if self.queue else list(self.joints)
-        mask, data = msg["target"]["joints_mask"], msg["target"]["joints_data"]
-        for j in range(7):
-            if mask & (1 << j):
-                if j >= len(data):
-                    return None
-                low, high = GRIPPER_STROKE if j == 6 else (-STROKE[j], STROKE[j])
-                value = float(data[j])
-                if not low - 0.2 <= value <= high + 0.2:
-                    return None
-                base[j] = min(max(value, low), high)
-        return base
 
 
 def main() -> None:

@@ -347,7 +347,7 @@ def run_plan(
                 status, reason = "failsafe", failsafe_reason
                 summaries.append(_segment_summary(current, segment_start, t + step))
                 break
-            if current.done:
+            if current.done and backend.ready():  # backend contract: the robot is done too
                 end = t + step
                 current.finish(end)
                 context.emit(

@@ -12,8 +12,8 @@ from paci_cli.api import send_to_edo
 from paci_cli.cli.app import app
 from paci_cli.edo import protocol as p
 from paci_cli.edo.client import EdoOptions
-from paci_cli.edo.emulator import MOVEMENT_COMMAND, PAYLOAD, check_fields
 from paci_cli.edo.protocol import EdoError
+from paci_cli.edo.schema import MOVEMENT_COMMAND, PAYLOAD, check_fields
 from paci_cli.plan.io import write_plan
 from tests.run.helpers import example_plan, example_plan_file
 
