@@ -339,7 +339,34 @@ def bench_edo() -> dict[str, object]:
         "path_deviation_mm_median": statistics.median(deviation),
         "ack_to_next_publish_ms_median": statistics.median(gaps) if gaps else None,
     }
+    send["detour_deviation_mm_max"] = _bench_detour(folder, plan_file, robot)
     return {"send_edo": send, "closed_loop": _bench_closed_loop(folder, plan, robot)}
+
+
+def _bench_detour(folder: Path, plan_file: Path, robot) -> float:
+    """Case 3's detour (a simulated run) sent with send-edo: the TCP's distance from it [mm]."""
+    import csv
+
+    from paci_cli.api import run_plan_files, send_to_edo
+    from paci_cli.edo.emulator import Emulator
+    from paci_cli.run.loop import RunOptions
+
+    run = folder / "case3"
+    trace = ROOT / "examples" / "traces" / "case3.csv"
+    run_plan_files(plan_file, trace, run, RunOptions(confirm_after=2.0))
+    rows = [
+        r for r in csv.DictReader((run / "telemetry.csv").open()) if r["segment"] == "transfer-A-C"
+    ]
+    joints = [[float(r[f"q{i}"]) for i in range(1, 7)] for r in rows]
+    emulator = Emulator(keep_trace=True, joints=[float(np.degrees(v)) for v in joints[0]] + [28.0])
+    port = emulator.start()
+    try:
+        send_to_edo(run, "127.0.0.1", port, plan_path=plan_file, segments="transfer-A-C")
+    finally:
+        emulator.stop()
+    path = _tcp_path(robot, np.degrees(np.asarray(joints)))
+    driven = _tcp_path(robot, [q for _, q in emulator.trace[::3]])
+    return max(float(np.min(np.linalg.norm(path - p, axis=1))) for p in driven) * 1e3
 
 
 def _bench_closed_loop(folder: Path, plan, robot) -> dict[str, object]:

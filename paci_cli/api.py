@@ -532,7 +532,16 @@ def send_to_edo(
     check(steps, plan)
     if before_moving is not None:
         before_moving(len(steps))
-    return stream(steps, plan.robot.limits.velocity, settings, confirm, on_step, timeline)
+    speed_of_fingers = plan.robot.gripper.speed if plan.robot.gripper is not None else 0.04
+    return stream(
+        steps,
+        plan.robot.limits.velocity,
+        settings,
+        confirm,
+        on_step,
+        timeline,
+        gripper_speed=speed_of_fingers,
+    )
 
 
 def init_edo(

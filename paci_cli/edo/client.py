@@ -223,9 +223,12 @@ class EdoClient:
 
     def require_ready(self) -> None:
         """Refuse anything but CALIBRATED (or MOVE) without a hard-stop bit."""
+        self.wait_for(  # COMMAND (255) is transient: wait for the state after it
+            lambda: self.state is not None and self.state[0] != p.COMMAND,
+            self.options.state_timeout,
+            "the robot stayed busy (COMMAND)",
+        )
         with self.lock:
-            if self.state is not None and self.state[0] == p.COMMAND:
-                pass  # transient: wait for the next state below
             self.raise_problem()
             if self.state is None or self.state[0] not in (p.CALIBRATED, p.MOVING):
                 raise p.EdoError(

@@ -44,7 +44,8 @@ class Emulator:
         payload_field: edo_core_msgs 3.1.2 or newer (MovementCommand has ``payload``).
         reject, error_code, buffer_full_after, brake_after, drop_after: scenarios: reject
             every move, fail each with an ORL code, refuse the n+1-th as buffer full, brake at
-            the n+1-th, close the connection at the n+1-th.
+            the n+1-th, close the connection at the n+1-th, stop the joint feedback after the
+            n-th (``mute_after``).
         extra_acks: per move number (1-based), acks sent after its receipt (strays,
             duplicates, late drops).
         command_time: how long an init/brake release/calibration keeps the state COMMAND [s].
@@ -58,6 +59,7 @@ class Emulator:
     buffer_full_after: int | None = None
     brake_after: int | None = None
     drop_after: int | None = None
+    mute_after: int | None = None
     extra_acks: dict[int, list[tuple[int, int]]] = field(default_factory=dict)
     command_time: float = 0.3
     state_period: float = 0.1
@@ -185,7 +187,8 @@ class Emulator:
                 {"position": q, "velocity": v, "current": 0.0, "commandFlag": flags, "R_jnt": 0.0}
                 for q, v in zip(self.arm.joints, self.arm.velocity, strict=True)
             ]
-            await self._send(p.T_JOINTS, {"joints_mask": p.MASK_ALL, "joints": joints})
+            if self.mute_after is None or len(self.moves) < self.mute_after:
+                await self._send(p.T_JOINTS, {"joints_mask": p.MASK_ALL, "joints": joints})
             self._notify()
 
     def _brake(self) -> None:

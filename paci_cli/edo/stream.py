@@ -146,6 +146,7 @@ def stream(
     on_step: Callable[[int, int, Step], None] | None = None,
     timeline: list[tuple[str, float]] | None = None,
     sleep: Callable[[float], None] = time.sleep,
+    gripper_speed: float = 0.04,
 ) -> int:
     """Send checked ``steps``; return how many were sent and completed.
 
@@ -157,6 +158,7 @@ def stream(
         on_step: called after each step with (done, total, step).
         timeline: receives the (ack/publish, time) events of the stream (benchmarks).
         sleep: how a dwell waits [s] (a dry run does not).
+        gripper_speed: the fingers' speed at 100 % [m/s] (the plan's), for deadlines.
 
     Raises:
         EdoError: the stream was refused or failed (a cancel was sent).
@@ -191,8 +193,13 @@ def stream(
                     previous = target
                 elif step.kind == "gripper":
                     client.finish()
-                    data = [0.0] * 6 + [step.width_mm or 0.0]
-                    expected = step.duration * 100.0 / options.speed + ACCELERATION_TIME
+                    width = step.width_mm or 0.0
+                    data = [0.0] * 6 + [width]
+                    # from the measured width, or across the whole stroke when unknown
+                    here = client.feedback.positions
+                    travel = abs(width - here[6]) if len(here) > 6 else 80.0
+                    full = max(step.duration, travel / (gripper_speed * 1000.0))
+                    expected = (full + ACCELERATION_TIME) * 100.0 / options.speed
                     message = p.movement_command(p.MOVE, data, p.MASK_GRIPPER, 0, options.speed)
                     client.move(message, expected)
                     client.finish()

@@ -100,6 +100,17 @@ def test_brakes_applied_mid_run_fail_safe_and_cancel_nothing(emulator, tmp_path)
     assert len(em.moves) == 5  # nothing after the move that found the brakes on
 
 
+def test_joint_feedback_that_stops_is_a_fault_and_the_queue_is_cancelled(emulator, tmp_path):
+    plan_file = segment_plan_file("approach-A")
+    em = emulator(joints=_start_deg(plan_file), mute_after=4)
+    result = _run(plan_file, _trace(plan_file, tmp_path), tmp_path / "run", em.port)
+    assert result.exit_code == 4, result.output
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["reason"].startswith("robot fault: no joint feedback for")
+    moves = [f["msg"] for f in em.received if f.get("topic") == p.T_MOVE and "msg" in f]
+    assert moves[-1]["move_command"] == p.CANCEL  # and nothing streamed after it
+
+
 def test_an_uncalibrated_robot_is_refused_before_anything_is_written(emulator, tmp_path):
     plan_file = segment_plan_file("approach-A")
     em = emulator(state=p.NOT_CALIBRATED, opcode=p.JOINT_UNCALIBRATED)
