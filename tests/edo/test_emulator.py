@@ -111,3 +111,36 @@ def test_moves_are_ignored_without_an_ack_before_calibration(emulator, state):
     raw.publish(p.T_MOVE, p.movement_command(p.CANCEL))
     assert em.wait_until(lambda: len(em.received) >= 4)
     assert em.moves == [] and em.states[-1] == state
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from paci_cli.edo.motion import SPEED, Motion, Queued  # noqa: E402
+
+joint_targets = st.lists(st.floats(-90.0, 90.0), min_size=6, max_size=6)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(
+        st.tuples(joint_targets, st.sampled_from([0, 255]), st.integers(1, 100)),
+        min_size=1,
+        max_size=5,
+    )
+)
+def test_emulated_moves_keep_the_speed_limits_scaled_by_the_override_and_all_end(moves):
+    arm = Motion([0.0] * 7)
+    for target, delay, ovr in moves:
+        arm.queue.append(Queued([*target, 0.0], delay, ovr))
+    done, now = 0, 0.0
+    for _ in range(200_000):
+        head = arm.queue[0].ovr if arm.queue else 100
+        done += len(arm.step(now, 0.01))
+        now += 0.01
+        for v, limit in zip(arm.velocity, SPEED, strict=True):
+            assert abs(v) <= limit * head / 100.0 * (1 + 1e-6) + 1e-6
+        if not arm.busy:
+            break
+    assert done == len(moves)
+    assert arm.joints[:6] == pytest.approx(moves[-1][0], abs=1e-6)

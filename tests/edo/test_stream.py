@@ -87,3 +87,39 @@ def test_each_stretch_gets_its_own_override():
     overrides = plan_overrides(steps, LIMITS, 100)
     assert overrides[0] == overrides[1] > overrides[3]
     assert overrides[2] == 100  # a gripper move runs at --speed
+
+
+def _planar(q):
+    """A planar two-link arm's tip [m] (links 0.3 m and 0.25 m): a cheap stand-in tool."""
+    a, b = q[0], q[0] + q[1]
+    return (0.3 * math.cos(a) + 0.25 * math.cos(b), 0.3 * math.sin(a) + 0.25 * math.sin(b), 0.0)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(st.floats(-2.0, 2.0), min_size=4, max_size=4),
+    st.integers(20, 400),
+    st.integers(1, 8),
+    st.floats(0.05, 0.5),
+)
+def test_waypoints_keep_their_spacing_and_their_chords_near_the_path(coeffs, n, resolution, gap):
+    from paci_cli.send.stream import _waypoints
+
+    t = [k * 0.01 for k in range(n)]
+    # a smooth joint path: a cubic in time per joint
+    q = [[coeffs[0] * s + coeffs[1] * s**3, coeffs[2] * s**2 + coeffs[3] * s, s] for s in t]
+    sampling = Sampling(resolution=resolution, max_gap=gap, tolerance=0.005, tool=_planar)
+    points = _waypoints(q, t, sampling)
+    assert points[-1][0] == q[-1]
+    assert all(dt <= gap + 1e-9 for _, dt in points)
+    picks = [q.index(p) for p, _ in points]
+    assert picks == sorted(set(picks))
+    for a, b in zip([0, *picks[:-1]], picks, strict=True):
+        for k in range(a, b + 1):
+            s = (k - a) / (b - a) if b > a else 0.0
+            chord = _planar([x + s * (y - x) for x, y in zip(q[a], q[b], strict=True)])
+            assert math.dist(chord, _planar(q[k])) <= 0.005 + 1e-9
