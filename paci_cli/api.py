@@ -127,7 +127,7 @@ def list_kinds() -> list[KindInfo]:
     for entry in BACKENDS:
         options = backend_options(entry.kind)
         listed = "; options: " + ", ".join(options) if options else ""
-        out.append(KindInfo("backend", entry.kind, entry.doc + listed))
+        out.append(KindInfo("backend", entry.kind, entry.doc.rstrip(".") + listed))
     return out
 
 

@@ -178,7 +178,7 @@ class EdoBackend:
                 except p.EdoError as exc:
                     self.reason = str(exc)
                 self._row(time.monotonic(), self.commanded, final)
-            if self.heartbeat is not None and self.transport.connected:
+            if self.heartbeat is not None:  # stops beating; disarms if the link is up
                 self.heartbeat.__exit__(None, None, None)
         finally:
             self.client.close()

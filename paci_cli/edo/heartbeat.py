@@ -17,7 +17,7 @@ class Heartbeat:
         self.transport = transport
         self.period = period
         self.stop_event = threading.Event()
-        self.thread = threading.Thread(target=self._beat, daemon=True)
+        self.thread = threading.Thread(target=self._beat, name="paci-edo-heartbeat", daemon=True)
 
     def __enter__(self) -> Heartbeat:
         self.transport.publish(p.T_HB_START, {"data": True})

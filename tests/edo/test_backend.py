@@ -88,6 +88,8 @@ def test_killing_the_robot_link_mid_run_fails_safe_with_exit_4(emulator, tmp_pat
     assert summary["status"] == "failsafe"
     assert summary["reason"] == "robot fault: the connection to the robot was lost"
     assert "failsafe (robot fault: the connection to the robot was lost)" in result.output
+    # the watchdog's beat stopped with the run (it would otherwise beat on forever)
+    assert "paci-edo-heartbeat" not in [t.name for t in threading.enumerate()]
 
 
 def test_brakes_applied_mid_run_fail_safe_and_cancel_nothing(emulator, tmp_path):
