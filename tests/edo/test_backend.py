@@ -160,3 +160,29 @@ def test_kinds_lists_the_backends_with_their_options():
     backends = {k["kind"]: k["doc"] for k in json.loads(result.stdout) if k["family"] == "backend"}
     assert set(backends) >= {"sim", "edo"}
     assert "host" in backends["edo"] and "tracking_limit" in backends["edo"]
+
+
+def test_a_command_beyond_the_speed_limits_is_never_sent(emulator):
+    import numpy as np
+
+    em = emulator()
+    limits = (math.radians(22.8),) * 3 + (math.radians(33.6),) * 3
+    context = BackendContext(
+        tuple(f"joint_{i}" for i in range(1, 7)), (-3.0,) * 6, (3.0,) * 6, limits, (1.0,) * 6
+    )
+    backend = create_backend("edo", {"host": "127.0.0.1", "port": str(em.port)}, context)
+    q = np.zeros(6)
+    backend.connect(q)
+    backend.start(q)
+    qd = np.array(limits) * 0.5
+    backend.write_command(q + 0.01, qd)  # within the limits: streamed
+    assert backend.fault() is None
+    qd[2] = limits[2] * 1.01
+    backend.write_command(q + 0.02, qd)
+    assert backend.fault() == "commanded speed 23.0 deg/s on joint_3 beyond its limit"
+    backend.write_command(q + 0.03, qd * 0)
+    backend.close()
+    assert em.wait_until(lambda: not em.sockets)
+    assert [m["target"]["joints_data"][0] for m in em.moves] == [
+        pytest.approx(math.degrees(0.01) + 0.25 * math.degrees(limits[0]) * 0.5, abs=1e-3)
+    ]
