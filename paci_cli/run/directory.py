@@ -12,9 +12,11 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 from pydantic import ValidationError
 
 from paci_cli.errors import Diagnostic, UserError
+from paci_cli.plan.model import Plan
 from paci_cli.run.summary import Event, RunSummary
 
 MAX_RUN_FILE_BYTES = 512 << 20
@@ -161,3 +163,60 @@ def read_run_directory(folder: Path) -> RunDirectory:
     events = _events(folder)
     telemetry, joints = _telemetry(folder, summary)
     return RunDirectory(folder, summary, events, telemetry, joints)
+
+
+def check_against_plan(run: RunDirectory, plan: Plan) -> None:
+    """Refuse a run directory that does not belong to ``plan`` or breaks its robot's limits.
+
+    Checks: the run's plan sha256, its segments known to the plan, the joint count, every
+    commanded joint value within the limits, and every step between two telemetry rows within
+    the velocity limits (so an edited telemetry.csv cannot swing a joint).
+
+    Raises:
+        UserError: located at summary.json or the telemetry.csv line at fault.
+    """
+    summary_file = run.path / "summary.json"
+    telemetry_file = run.path / "telemetry.csv"
+    if run.summary.plan.sha256 != plan.content_sha256:
+        raise _error(
+            summary_file, 0, f"{run.name} was run from another plan", "give the plan the run used"
+        )
+    known = {s.id for s in plan.segments}
+    for s in run.summary.segments:
+        if s.id not in known:
+            raise _error(summary_file, 0, f"segment {s.id!r} is not in the plan")
+    limits = plan.robot.limits
+    if len(run.joints) != len(limits.lower):
+        raise _error(
+            telemetry_file,
+            1,
+            f"{len(run.joints)} joint columns for a robot with {len(limits.lower)} joints",
+        )
+    q = np.array([[float(v) for v in run.telemetry[j]] for j in run.joints]).T
+    if not len(q):
+        return
+    lower, upper = np.array(limits.lower), np.array(limits.upper)
+    outside = np.flatnonzero(np.any((q < lower - 1e-6) | (q > upper + 1e-6), axis=1))
+    if len(outside):
+        k = int(outside[0])
+        j = int(np.argmax((q[k] < lower - 1e-6) | (q[k] > upper + 1e-6)))
+        raise _error(
+            telemetry_file,
+            k + 2,
+            f"{run.joints[j]} = {math.degrees(q[k, j]):.1f}° is outside the joint's limits "
+            f"[{math.degrees(lower[j]):.1f}°, {math.degrees(upper[j]):.1f}°]",
+        )
+    step = 1.0 / run.summary.rate
+    speed = np.abs(np.diff(q, axis=0)) / step
+    vmax = np.array(limits.velocity) * (1.0 + 1e-3) + 2e-9 / step
+    fast = np.flatnonzero(np.any(speed > vmax, axis=1))
+    if len(fast):
+        k = int(fast[0])
+        j = int(np.argmax(speed[k] / vmax))
+        raise _error(
+            telemetry_file,
+            k + 3,
+            f"{run.joints[j]} jumps {math.degrees(speed[k, j] * step):.2f}° in one cycle: faster "
+            f"than its limit of {math.degrees(limits.velocity[j]):.1f}°/s",
+            "telemetry.csv was edited, or written by another robot",
+        )

@@ -193,8 +193,11 @@ class OnlineRun:
             return
         current = self.current
         cause = None
+        robot_fault = self.backend.fault()  # the backend contract: link, feedback, robot state
         if t >= self.first_estop:
             cause = "emergency stop (estop event)"
+        elif robot_fault is not None:
+            cause = f"robot fault: {robot_fault}"
         elif reading.fault is not None:
             cause = f"sensor fault: {reading.fault}"
             self.context.emit("sensor_fault", t, current.segment.id, detail=reading.fault)
@@ -247,7 +250,7 @@ class OnlineRun:
             self.backend.stop()
             self.summaries.append(current.summary(self.segment_start, end))
             return "failsafe", self.failsafe_reason
-        if current.done:
+        if current.done and self.backend.ready():  # the robot has completed the segment too
             current.finish(end)
             self.context.emit(
                 "segment_end", end, current.segment.id, duration=round(end - self.segment_start, 4)
