@@ -16,6 +16,7 @@ from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
     from paci_cli.plan.model import Plan
+    from paci_cli.spec.validation import Resolution
 
 
 @dataclass
@@ -31,6 +32,8 @@ class ValidationReport:
     file: str
     diagnostics: list[Diagnostic] = field(default_factory=list)
     loaded: LoadedTask | None = None
+    resolution: Resolution | None = None
+    """The robot and the configurations the kinematic checks chose (for ``--table``)."""
 
     @property
     def ok(self) -> bool:
@@ -61,7 +64,7 @@ def validate_task_file(
         report.diagnostics = sort_diagnostics(exc.diagnostics)
         return report
     report.loaded = loaded
-    report.diagnostics = check_task(loaded, kinematics)[0]
+    report.diagnostics, report.resolution = check_task(loaded, kinematics)
     return report
 
 

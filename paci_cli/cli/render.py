@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from rich.console import Console
+from rich.console import Console, JustifyMethod
+from rich.markup import escape
 from rich.table import Table
 
 from paci_cli.spec.load import LoadedTask
@@ -13,6 +16,7 @@ from paci_cli.techniques import tool_operation
 
 if TYPE_CHECKING:
     from paci_cli.plan.model import Plan
+    from paci_cli.spec.validation import Resolution
 
 
 def _console(console: Console | None) -> Console:
@@ -33,13 +37,42 @@ def _target_text(target: object) -> str:
     return str(target)
 
 
-def print_segment_table(loaded: LoadedTask, console: Console | None = None) -> None:
-    """Print one row per segment: technique, what it does, behaviour, t and R."""
+def joints_text(q: Sequence[float], degrees: bool = True) -> str:
+    """A joint configuration [rad] in one short cell (degrees with ``degrees``)."""
+    values = [math.degrees(v) for v in q] if degrees else list(q)
+    digits = 1 if degrees else 3
+    return " ".join(f"{round(v, digits) or 0.0:.{digits}f}" for v in values)
+
+
+def _branch(robot_ik: str | None, q: Sequence[float]) -> str:
+    if robot_ik != "edo":
+        return ""
+    import numpy as np
+
+    from paci_cli.kin.ik_edo import branch_of, branch_text
+
+    return " " + branch_text(branch_of(np.asarray(q, dtype=float)))
+
+
+def print_segment_table(
+    loaded: LoadedTask, console: Console | None = None, resolution: Resolution | None = None
+) -> None:
+    """Print one row per segment: technique, what it does, behaviour, t and R.
+
+    With the ``resolution`` of the kinematic checks, a column shows the joint configuration
+    each segment ends in (the IK solution chosen for a pose target) and, for the e.DO, its
+    IK branch.
+    """
     console = _console(console)
     task = loaded.task
+    degrees = task.units.angles == "deg"
     table = Table(title=f"{task.name} ({loaded.display})", title_justify="left")
-    for column in ("#", "id", "technique", "goal / action", "behavior", "t [m]", "R [m]"):
-        table.add_column(column, justify="right" if column in ("#", "t [m]", "R [m]") else "left")
+    columns = ["#", "id", "technique", "goal / action", "behavior", "t [m]", "R [m]"]
+    if resolution is not None:
+        columns.append(f"end joints [{'deg' if degrees else 'rad'}]")
+    for column in columns:
+        justify: JustifyMethod = "right" if column in ("#", "t [m]", "R [m]") else "left"
+        table.add_column(escape(column), justify=justify)
     d = task.defaults
     for i, segment in enumerate(task.segments, start=1):
         plan = segment.plan
@@ -54,7 +87,7 @@ def print_segment_table(loaded: LoadedTask, console: Console | None = None) -> N
             d.reaction_distance, d.inflation_radius, d.emergency_distance, d.alert_distance
         )
         contact = segment.behavior.kind == "human_contact"
-        table.add_row(
+        row = [
             str(i),
             segment.id,
             plan.technique,
@@ -62,18 +95,37 @@ def print_segment_table(loaded: LoadedTask, console: Console | None = None) -> N
             segment.behavior.kind,
             "-" if contact else f"{dist.reaction:g}",
             "-" if contact else f"{dist.inflation:g}",
-        )
+        ]
+        if resolution is not None:
+            configs = resolution.segments[i - 1] if i - 1 < len(resolution.segments) else None
+            if configs is None or not plan.moves:
+                row.append("-" if configs is None else "(holds)")
+            else:
+                end = configs.end.tolist()
+                ik = resolution.description.analytic_ik
+                row.append(joints_text(end, degrees) + _branch(ik, end))
+        table.add_row(*row)
     console.print(table)
 
 
 def print_plan_table(plan: Plan, console: Console | None = None) -> None:
-    """One row per plan segment: kind, technique, planner, planning time, duration."""
+    """One row per plan segment: kind, technique, planner, planning time, duration, end joints."""
     console = _console(console)
     table = Table(title=f"plan of {plan.task.name}", title_justify="left")
-    columns = ("#", "id", "kind", "technique", "planner", "planning [ms]", "duration [s]")
+    columns = (
+        "#",
+        "id",
+        "kind",
+        "technique",
+        "planner",
+        "planning [ms]",
+        "duration [s]",
+        "end joints [deg]",
+    )
     for column in columns:
         numeric = column in ("#", "planning [ms]", "duration [s]")
-        table.add_column(column, justify="right" if numeric else "left")
+        table.add_column(escape(column), justify="right" if numeric else "left")
+    ik = str(plan.robot.description.get("analytic_ik"))
     for s in plan.segments:
         st = s.stats
         planner = st.planner or ("straight" if st.straight_line else "waypoints")
@@ -85,8 +137,17 @@ def print_plan_table(plan: Plan, console: Console | None = None) -> None:
             if s.tool is not None and s.tool.action == "wait"
             else f"{s.nominal_duration:.2f}"
         )
+        end = s.trajectory.q[-1] if s.trajectory.q else []
+        joints = "(holds)" if s.kind == "tool" else joints_text(end) + _branch(ik, end)
         table.add_row(
-            str(s.index + 1), s.id, s.kind, s.technique, planner, f"{planning:.1f}", duration
+            str(s.index + 1),
+            s.id,
+            s.kind,
+            s.technique,
+            planner,
+            f"{planning:.1f}",
+            duration,
+            joints,
         )
     console.print(table)
 

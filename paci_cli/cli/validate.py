@@ -58,7 +58,7 @@ def validate(
                 count = len(report.loaded.task.segments)
                 print(f"{report.file}: ok ({count} segment{'s' if count != 1 else ''})")
                 if table:
-                    print_segment_table(report.loaded)
+                    print_segment_table(report.loaded, resolution=report.resolution)
         errors = sum(1 for d in diagnostics if d.severity == "error")
         if errors:
             bad = sum(1 for r in reports if not r.ok)

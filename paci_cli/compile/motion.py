@@ -119,7 +119,7 @@ def finish(job: SegmentJob, path: FloatArray, loc: Loc, verify: bool = True) -> 
             "straight_length": straight,
         }
     )
-    return PlannedSegment(trajectory, stats)
+    return PlannedSegment(trajectory, stats, gripper_width=job.gripper_width)
 
 
 def trajectory_ref(planned: PlannedSegment, step: float) -> TrajectoryRef:

@@ -192,7 +192,8 @@ def compile_loaded(
 
     options = options or CompileOptions()
     began = time.perf_counter()
-    problems, resolution = check_task(loaded)
+    found, resolution = check_task(loaded)
+    problems = [p for p in found if p.severity == "error"]  # warnings do not stop a compile
     if problems or resolution is None:
         raise TaskFileError(f"{loaded.display}: {len(problems)} problem(s)", problems)
     checked = time.perf_counter()
@@ -243,7 +244,8 @@ def compile_loaded(
         else:
             compiler.account(planned)
             current = planned.trajectory.q[-1]
-            width = planned.gripper_width
+            if planned.gripper_width is not None:  # motions keep the width they started with
+                width = planned.gripper_width
             wait = planned.tool is not None and planned.tool.action == "wait"
             out.append(
                 SegmentRef(

@@ -108,3 +108,32 @@ class EdoIk:
             ):
                 found.append(q)
         return found
+
+
+BRANCH_FLAGS = ("shoulder", "elbow", "wrist")
+"""Names of the e.DO's IK branch flags, in the order they are shown."""
+
+
+def branch_of(q: FloatArray) -> dict[str, str]:
+    """The IK branch of an e.DO configuration ``q`` [rad].
+
+    ``shoulder``: ``front`` when the wrist centre lies on the side joint 1 faces, else
+    ``back``; ``elbow``: ``up`` when the elbow lies above the line from the shoulder to the
+    wrist centre, else ``down``; ``wrist``: ``noflip`` when joint 5 >= 0, else ``flip``.
+    """
+    theta = np.asarray(q, dtype=float) + BIAS
+    t2, t3 = float(theta[1]), float(theta[2])
+    reach = A2 * math.cos(t2) - D4 * math.sin(t2 + t3)  # wrist centre along joint 1's heading
+    drop = A2 * math.sin(t2) + D4 * math.cos(t2 + t3)  # wrist centre below the shoulder
+    above = A2 * (drop * math.cos(t2) - reach * math.sin(t2))  # elbow relative to the line
+    front = reach >= 0
+    return {
+        "shoulder": "front" if front else "back",
+        "elbow": "up" if (above > 0) == front else "down",
+        "wrist": "noflip" if float(q[4]) >= 0 else "flip",
+    }
+
+
+def branch_text(branch: dict[str, str]) -> str:
+    """Branch flags in one short string (``front/up/noflip``)."""
+    return "/".join(branch[k] for k in BRANCH_FLAGS if k in branch)

@@ -14,7 +14,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from paci_cli.errors import RobotModelError
-from paci_cli.kin.urdf import rewrite_capsules
+from paci_cli.kin.urdf import PreparedUrdf, prepare_urdf, srdf_group
 from paci_cli.robots import GripperDescription, RobotDescription
 
 FloatArray = npt.NDArray[np.float64]
@@ -54,20 +54,52 @@ class RobotModel:
             urdf_text = urdf_path.read_text(encoding="utf-8")
         except OSError as exc:
             raise RobotModelError(f"cannot read URDF {urdf_path}: {exc.strerror}") from None
-        xml, capsules = rewrite_capsules(urdf_text, str(urdf_path))
+        package_dirs = [description.path(p) for p in description.package_dirs]
+        prepared = prepare_urdf(urdf_text, urdf_path, package_dirs)
         try:
-            self.model = pin.buildModelFromXML(xml)
-            self.collision_model = pin.buildGeomFromUrdfString(self.model, xml, pin.COLLISION)
+            full = pin.buildModelFromXML(prepared.xml)
+            full_geometry = pin.buildGeomFromUrdfString(full, prepared.xml, pin.COLLISION)
         except (RuntimeError, ValueError) as exc:
             raise RobotModelError(f"pinocchio cannot load {urdf_path}: {exc}") from None
-        if self.model.nq != self.model.nv or self.model.nq == 0:
+        if full.nq != full.nv or full.nq == 0:
             raise RobotModelError(
                 f"{urdf_path}: paci supports serial robots with revolute or prismatic joints only"
             )
+        srdf_text = self._read_srdf()
+        self.full_model = full
+        self.planning_joints = _planning_group(description, prepared, srdf_text, str(urdf_path))
+        self.gripper: GripperDescription | None = description.gripper
+        self.driven = _driven_values(description, prepared, self.planning_joints, str(urdf_path))
+        reference = pin.neutral(full)
+        for name, value in self.driven.items():
+            joint = full.joints[full.getJointId(name)]
+            reference[joint.idx_q] = value
+        locked = [full.getJointId(name) for name in self.driven]
+        if locked:
+            self.model, self.collision_model = pin.buildReducedModel(
+                full, full_geometry, locked, reference
+            )
+        else:
+            self.model, self.collision_model = full, full_geometry
+        chain = list(self.model.names)[1:]
+        if description.joints is not None and chain != list(description.joints):
+            raise RobotModelError(
+                f"{urdf_path}: list the planning joints in chain order: {', '.join(chain)}"
+            )
+        if any(parent != index - 1 for index, parent in enumerate(self.model.parents) if index):
+            raise RobotModelError(
+                f"{urdf_path}: the planning joints {', '.join(chain)} are not one serial chain "
+                "(branches of a tree cannot be planned together)"
+            )
         for obj in self.collision_model.geometryObjects:
-            if obj.name in capsules:
-                radius, length = capsules[obj.name]
+            if obj.name in prepared.capsules:
+                radius, length = prepared.capsules[obj.name]
                 obj.geometry = coal.Capsule(radius, length)
+            elif description.collision == "convex" and isinstance(obj.geometry, coal.BVHModelBase):
+                obj.geometry.buildConvexHull(True, "Qt")
+                obj.geometry = obj.geometry.convex
+        self.meshes = prepared.meshes
+        self._mimics = [j for j in prepared.joints if j.mimic is not None]
         self.data = self.model.createData()
         self.nq: int = self.model.nq
         self.joint_names: list[str] = list(self.model.names)[1:]
@@ -94,18 +126,29 @@ class RobotModel:
             )
         self.tool_frame = description.tool_frame
         self.tool_frame_id: int = self.model.getFrameId(description.tool_frame)
-        self.gripper: GripperDescription | None = description.gripper
         self.geometries = [
             GeometryInfo(o.name, self.model.frames[o.parentFrame].name, o.parentJoint)
             for o in self.collision_model.geometryObjects
         ]
-        srdf_text = self._read_srdf()
         self.self_pairs = self._self_collision_pairs(srdf_text)
         digest = hashlib.sha256()
         digest.update(urdf_text.encode())
+        for mesh in prepared.meshes:
+            digest.update(mesh.read_bytes())
         digest.update((srdf_text or "").encode())
         digest.update(json.dumps(description.model_dump(exclude={"base_dir"})).encode())
         self.sha256 = digest.hexdigest()
+
+    def gripper_joints(self, width: float) -> dict[str, float]:
+        """Every URDF joint value the gripper sets (mimic joints included) at ``width`` [m]."""
+        if self.gripper is None:
+            return {}
+        leaders = {name: self.gripper.joint_value(width) for name in self.gripper.joints}
+        out = dict(leaders)
+        for joint in self._mimics:
+            if joint.mimic in leaders:
+                out[joint.name] = joint.multiplier * leaders[joint.mimic] + joint.offset
+        return out
 
     def _vector(self, values: list[float], what: str) -> FloatArray:
         if len(values) != self.nq:
@@ -186,6 +229,84 @@ class RobotModel:
         """Return the pose (``pin.SE3``) of any named frame for configuration ``q``."""
         pin.framesForwardKinematics(self.model, self.data, q)
         return self.data.oMf[self.model.getFrameId(frame)].copy()
+
+
+def _planning_group(
+    description: RobotDescription, prepared: PreparedUrdf, srdf_text: str | None, source: str
+) -> list[str]:
+    """The planning joints, in URDF order, checked against the URDF."""
+    movable = [j for j in prepared.joints if j.kind != "fixed"]
+    by_name = {j.name: j for j in movable}
+    gripper = set(description.gripper.joints) if description.gripper is not None else set()
+    if description.joints is not None:
+        wanted, origin = list(description.joints), "robot.joints"
+    elif description.group is not None:
+        if srdf_text is None:
+            raise RobotModelError(f"{source}: robot group {description.group!r} needs an SRDF")
+        wanted = srdf_group(srdf_text, description.group, str(description.srdf))
+        origin = f"SRDF group {description.group!r}"
+    else:
+        wanted = [j.name for j in movable if j.mimic is None and j.name not in gripper]
+        origin = "the URDF's movable joints"
+    for name in wanted:
+        if name not in by_name:
+            known = ", ".join(by_name) or "none"
+            raise RobotModelError(
+                f"{source}: {origin} names {name!r}, which is not a movable joint "
+                f"(movable joints: {known})"
+            )
+        joint = by_name[name]
+        if joint.mimic is not None:
+            raise RobotModelError(
+                f"{source}: {origin} includes {name!r}, which mimics {joint.mimic!r}; "
+                "plan with the leader only"
+            )
+        if name in gripper:
+            raise RobotModelError(f"{source}: {name!r} is a gripper joint, not a planning joint")
+    chosen = set(wanted)
+    for joint in movable:
+        if joint.mimic in chosen:
+            raise RobotModelError(
+                f"{source}: joint {joint.name!r} mimics planning joint {joint.mimic!r}; "
+                "paci cannot plan coupled joints faithfully"
+            )
+    if not wanted:
+        raise RobotModelError(f"{source}: {origin} has no planning joints")
+    return [j.name for j in movable if j.name in chosen]  # URDF order; the model's is checked
+
+
+def _driven_values(
+    description: RobotDescription, prepared: PreparedUrdf, planning: list[str], source: str
+) -> dict[str, float]:
+    """Every movable joint outside the planning group, with the value it is held at.
+
+    Gripper joints (and the joints that mimic them) sit at the gripper's full opening, the
+    widest the fingers get; other joints at ``description.fixed`` (0 when not given), their
+    mimics following.
+    """
+    gripper = description.gripper
+    leaders: dict[str, float] = {}
+    if gripper is not None:
+        names = {j.name for j in prepared.joints if j.kind != "fixed"}
+        for name in gripper.joints:
+            if name not in names:
+                raise RobotModelError(f"{source}: gripper joint {name!r} is not in the URDF")
+            leaders[name] = gripper.joint_value(gripper.max_width)
+    for name in description.fixed:
+        if name in planning:
+            raise RobotModelError(f"{source}: {name!r} is both fixed and a planning joint")
+    out: dict[str, float] = {}
+    for joint in prepared.joints:
+        if joint.kind == "fixed" or joint.name in planning:
+            continue
+        if joint.name in leaders:
+            out[joint.name] = leaders[joint.name]
+        elif joint.mimic is not None:
+            lead = leaders.get(joint.mimic, description.fixed.get(joint.mimic, 0.0))
+            out[joint.name] = joint.multiplier * lead + joint.offset
+        else:
+            out[joint.name] = description.fixed.get(joint.name, 0.0)
+    return out
 
 
 _CACHE: dict[tuple[str, str], RobotModel] = {}

@@ -196,8 +196,14 @@ def _present(loaded: LoadedTask, *loc: str) -> bool:
 
 
 def check_gripper(loaded: LoadedTask, robot: RobotDescription) -> list[Diagnostic]:
-    """Gripper widths lie within the gripper's range; tool operations need a gripper."""
+    """Widths lie within the gripper's range; ``open`` widens and ``close`` narrows.
+
+    The width is followed through the task: it starts at the gripper's full opening and only
+    tool operations change it (motions carry it along).
+    """
     out: list[Diagnostic] = []
+    width_now = robot.gripper.max_width if robot.gripper is not None else 0.0
+    last = "the start (fully open)"
     for i, segment in enumerate(loaded.task.segments):
         plan = segment.plan
         if not isinstance(plan, tool_operation.Spec) or plan.action == "wait":
@@ -224,4 +230,21 @@ def check_gripper(loaded: LoadedTask, robot: RobotDescription) -> list[Diagnosti
                     "widths are in metres (0.06 = 60 mm)" if width > 1.0 else None,
                 )
             )
+            continue
+        wrong = width < width_now if plan.action == "open" else width > width_now
+        if wrong or abs(width - width_now) < 1e-12:
+            verb = "widen" if plan.action == "open" else "narrow"
+            other = "close" if plan.action == "open" else "open"
+            out.append(
+                loaded.diagnostic(
+                    ("segments", i, "plan", "width" if wrong else "action"),
+                    "gripper-direction",
+                    f"segment '{segment.id}': {plan.action} to {width:g} m does not {verb} the "
+                    f"gripper: it is {width_now:g} m wide after {last}",
+                    f"use `action: {other}`, or pick a width that {verb}s it"
+                    if wrong
+                    else "the gripper is already at this width; remove the segment",
+                )
+            )
+        width_now, last = width, f"segment '{segment.id}'"
     return out

@@ -7,7 +7,8 @@ with the robot itself. The compiler plans between the configurations found here.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import math
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pinocchio as pin
@@ -15,14 +16,24 @@ import pinocchio as pin
 from paci_cli.errors import Diagnostic
 from paci_cli.kin.collision import CollisionWorld, ObstacleShape
 from paci_cli.kin.ik import IkFailed, IkOptions, solve_ik
+from paci_cli.kin.planning import PLANNING_MARGIN
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.spec.common import format_angle
-from paci_cli.spec.geometry import BoxObstacle, CapsuleObstacle, CylinderObstacle, Scene
+from paci_cli.spec.geometry import BoxObstacle, Branch, CapsuleObstacle, CylinderObstacle, Scene
 from paci_cli.spec.load import LoadedTask
 from paci_cli.spec.targets import AnyTarget, JointTarget, LocationTarget, PoseTarget
 from paci_cli.spec.task import angle_scale
 
 Loc = tuple[str | int, ...]
+
+BRANCH_SWITCH_SWING = 1.0
+"""[rad]: a change of IK branch whose largest joint motion exceeds this is warned about."""
+
+
+def _joints_text(q: FloatArray, scale: float) -> str:
+    unit = "deg" if abs(scale - math.pi / 180.0) < 1e-12 else "rad"
+    values = [float(v) / scale for v in q]
+    return "[" + ", ".join(f"{round(v, 1) or 0.0:.1f}" for v in values) + f"] {unit}"
 
 
 @dataclass
@@ -88,6 +99,8 @@ class ConfigurationResolver:
         self.ik_options = ik_options or IkOptions()
         self.scale = angle_scale(loaded.task.units)
         self.problems: list[Diagnostic] = []
+        self.margin_world = world.with_margin(PLANNING_MARGIN)
+        self._branch_loc: Loc = ()  # where the branch of the target being resolved is written
 
     def _problem(self, loc: Loc, code: str, message: str, hint: str | None = None) -> None:
         self.problems.append(self.loaded.diagnostic(loc, code, message, hint))
@@ -132,6 +145,30 @@ class ConfigurationResolver:
         )
         return False
 
+    def _most_derived(self, *locs: Loc) -> Loc:
+        """Of places in the file chain, the one written in the most derived file (child first).
+
+        A derived task that changes a location gets its kinematic problems at its own line,
+        not at the parent's segment that names the location.
+        """
+        order = {display: k for k, (display, _) in enumerate(self.loaded.chain)}
+        return min(locs, key=lambda loc: order.get(self.loaded.mark(*loc).file, len(order)))
+
+    def _pins(
+        self, target: PoseTarget | LocationTarget
+    ) -> tuple[list[float] | None, Branch | None, Loc]:
+        """The ``near`` and ``branch`` a Cartesian target asks for, and where ``near`` is."""
+        near, branch = target.near, target.branch
+        near_loc: Loc = ("near",)
+        if isinstance(target, LocationTarget):
+            location = self.loaded.task.scene.locations[target.location]
+            if near is None and location.near is not None:
+                near, near_loc = location.near, ("@location", target.location, "near")
+            if branch is None and location.branch is not None:
+                branch = location.branch
+                self._branch_loc = ("scene", "locations", target.location, "branch")
+        return near, branch, near_loc
+
     def resolve(
         self, loc: Loc, target: AnyTarget, seed: FloatArray, what: str
     ) -> FloatArray | None:
@@ -140,12 +177,29 @@ class ConfigurationResolver:
             q = np.array(target.joints, dtype=float)
             if not self.check_joints((*loc, "joints"), q, what):
                 return None
-            return q if self.check_free(loc, q, what) else None
+            if not self.check_free(loc, q, what):
+                return None
+            self.check_margin(loc, q, what)
+            return q
         if (
             isinstance(target, LocationTarget)
             and target.location not in self.loaded.task.scene.locations
         ):
             return None  # reported by check_locations
+        if isinstance(target, LocationTarget):
+            loc = self._most_derived(loc, ("scene", "locations", target.location))
+        self._branch_loc = (*loc, "branch")
+        near, branch, near_loc = self._pins(target)
+        if near is not None:
+            where = (
+                ("scene", "locations", *near_loc[1:])
+                if near_loc[0] == "@location"
+                else (*loc, *near_loc)
+            )
+            q_near = np.array(near, dtype=float)
+            if not self.check_joints(where, q_near, f"{what} near"):
+                return None
+            seed = q_near
         pose = target_pose(self.loaded.task.scene, target)
         try:
             solutions = solve_ik(self.robot, pose, seed, self.ik_options)
@@ -161,11 +215,90 @@ class ConfigurationResolver:
                 "move the target closer to the robot or change its orientation (rpy)",
             )
             return None
-        for solution in solutions:
-            if not self.world.in_collision(solution.q):
-                return solution.q
-        self.check_free(loc, solutions[0].q, what)
+        candidates = [s.q for s in solutions]
+        if branch is not None:
+            candidates = self._on_branch(loc, candidates, branch, what)
+            if not candidates:
+                return None
+        for q in candidates:
+            if not self.world.in_collision(q):
+                self.check_margin(loc, q, what)
+                if near is None and branch is None:
+                    self.check_branch_switch(loc, seed, q, what)
+                return q
+        self.check_free(loc, candidates[0], what)
         return None
+
+    def _on_branch(
+        self, loc: Loc, candidates: list[FloatArray], branch: Branch, what: str
+    ) -> list[FloatArray]:
+        """The candidates on ``branch``; a problem when the robot has no named branches."""
+        if self.robot.description.analytic_ik != "edo":
+            self._problem(
+                self._branch_loc,
+                "ik-branch",
+                f"{what}: robot '{self.robot.name}' has no named IK branches",
+                "pin the solution with `near: [...]` (a joint configuration close to it)",
+            )
+            return []
+        from paci_cli.kin.ik_edo import branch_of, branch_text
+
+        wanted = {k: v for k, v in branch.model_dump().items() if v is not None}
+        kept = [q for q in candidates if wanted.items() <= branch_of(q).items()]
+        if not kept:
+            found = ", ".join(branch_text(branch_of(q)) for q in candidates)
+            self._problem(
+                self._branch_loc,
+                "ik-branch",
+                f"{what}: no solution within the joint limits is on branch "
+                f"{', '.join(f'{k} {v}' for k, v in wanted.items())} (solutions: {found})",
+                "drop or change a flag, or move the target",
+            )
+        return kept
+
+    def check_margin(self, loc: Loc, q: FloatArray, what: str) -> None:
+        """Warn when a robot link is within the planner's clearance margin of an obstacle."""
+        if not self.margin_world.in_collision(q):
+            return
+        contacts = ", ".join(str(c) for c in self.margin_world.contacts(q))
+        self.problems.append(
+            replace(
+                self.loaded.diagnostic(
+                    loc,
+                    "planning-margin",
+                    f"{what}: within {PLANNING_MARGIN * 100:g} cm (the clearance planned motions "
+                    f"keep) of an obstacle: {contacts}",
+                    "compile may find no path to or from it: move it at least "
+                    f"{PLANNING_MARGIN * 100:g} cm away (e.g. raise it)",
+                ),
+                severity="warning",
+            )
+        )
+
+    def check_branch_switch(self, loc: Loc, previous: FloatArray, q: FloatArray, what: str) -> None:
+        """Warn when the nearest solution is on another e.DO branch, far from ``previous``."""
+        if self.robot.description.analytic_ik != "edo" or len(previous) != len(q):
+            return
+        from paci_cli.kin.ik_edo import branch_of, branch_text
+
+        before, after = branch_of(previous), branch_of(q)
+        swing = float(np.max(np.abs(q - previous)))
+        if before == after or swing < BRANCH_SWITCH_SWING:
+            return
+        self.problems.append(
+            replace(
+                self.loaded.diagnostic(
+                    loc,
+                    "ik-branch",
+                    f"{what}: the nearest IK solution is on branch {branch_text(after)}, the "
+                    f"arm comes from {branch_text(before)}: joints swing up to "
+                    f"{format_angle(swing, self.scale)}: {_joints_text(q, self.scale)}",
+                    "pin a branch (`branch: {shoulder: front, elbow: up, wrist: noflip}`) or a "
+                    "seed (`near: [...]`) on the target or location, or change its rpy",
+                ),
+                severity="warning",
+            )
+        )
 
     def resolve_task(self) -> tuple[FloatArray, list[SegmentConfigurations | None]]:
         """Resolve the home configuration and every segment in order."""
@@ -202,7 +335,24 @@ class ConfigurationResolver:
                 configs.targets.append(q)
                 current = q
             out.append(configs if ok else None)
+        self.check_unused_locations(home)
         return home, out
+
+    def check_unused_locations(self, home: FloatArray) -> None:
+        """Locations no segment names are checked too (reach, collision, margin) from home."""
+        task = self.loaded.task
+        used: set[str] = set()
+        for segment in task.segments:
+            refs = [segment.plan.start_target(), *(r.target for r in segment.plan.targets())]
+            used |= {r.location for r in refs if isinstance(r, LocationTarget)}
+        for name in task.scene.locations:
+            if name not in used:
+                self.resolve(
+                    ("scene", "locations", name),
+                    LocationTarget(location=name),
+                    home,
+                    f"location '{name}' (used by no segment)",
+                )
 
 
 def resolve_configurations(

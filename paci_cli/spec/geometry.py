@@ -11,6 +11,7 @@ from pydantic_core import PydanticCustomError
 from paci_cli.spec.common import (
     AngleVec3,
     Identifier,
+    JointVector,
     PositiveFloat,
     Quaternion,
     StrictModel,
@@ -58,6 +59,30 @@ class Pose(StrictModel):
 IDENTITY_POSE = Pose(xyz=[0.0, 0.0, 0.0])
 
 
+class Branch(StrictModel):
+    """Named IK branch flags of a robot with closed-form IK (the e.DO); unset flags are free.
+
+    ``shoulder``: ``front`` (the wrist centre on the side joint 1 faces) or ``back``;
+    ``elbow``: ``up`` (the elbow above the shoulder-wrist line) or ``down``; ``wrist``:
+    ``noflip`` (joint 5 >= 0) or ``flip``.
+    """
+
+    shoulder: Literal["front", "back"] | None = None
+    elbow: Literal["up", "down"] | None = None
+    wrist: Literal["noflip", "flip"] | None = None
+
+
+class Location(Pose):
+    """A named tool pose, optionally pinning which IK solution reaches it.
+
+    ``near``: a joint configuration (file's angle unit); the solution nearest to it is taken
+    instead of the one nearest to where the arm is. ``branch``: flags the solution must have.
+    """
+
+    near: JointVector | None = None
+    branch: Branch | None = None
+
+
 class _Obstacle(StrictModel):
     name: Identifier
     pose: Pose = IDENTITY_POSE
@@ -103,4 +128,4 @@ class Scene(StrictModel):
     """Static obstacles and named locations (tool poses the segments refer to)."""
 
     obstacles: list[Obstacle] = Field(default_factory=list)
-    locations: dict[Identifier, Pose] = Field(default_factory=dict)
+    locations: dict[Identifier, Location] = Field(default_factory=dict)

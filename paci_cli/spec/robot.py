@@ -26,10 +26,32 @@ def describe_robot(loaded: LoadedTask) -> tuple[RobotDescription | None, list[Di
                     ("robot", "model"), "unknown-robot", f"no built-in robot '{spec.model}'", hint
                 )
             ]
+        if spec.joints is not None:
+            return None, [
+                loaded.diagnostic(
+                    ("robot", "joints"),
+                    "robot-model",
+                    f"robot.joints applies to URDF robots; '{spec.model}' plans its own joints",
+                    "remove robot.joints, or give robot.model as {urdf: ...}",
+                )
+            ]
         return builtin_description(spec.model), []
     urdf = spec.model
     problems: list[Diagnostic] = []
     base = loaded.base_dir("robot", "model", "urdf")
+    package_dirs = []
+    for k, name in enumerate(spec.package_dirs):
+        folder = loaded.base_dir("robot", "package_dirs", k) / name
+        if not folder.is_dir():
+            problems.append(
+                loaded.diagnostic(
+                    ("robot", "package_dirs", k),
+                    "file-not-found",
+                    f"robot.package_dirs: no such folder '{name}'",
+                    "paths resolve from the folder of the task file that names them",
+                )
+            )
+        package_dirs.append(str(folder.resolve()))
     for key in ("urdf", "srdf"):
         name = getattr(urdf, key)
         if name is not None and not (base / name).is_file():
@@ -53,6 +75,11 @@ def describe_robot(loaded: LoadedTask) -> tuple[RobotDescription | None, list[Di
             velocity_limits=list(urdf.velocity_limits) if urdf.velocity_limits else None,
             acceleration_limits=list(urdf.acceleration_limits),
             gripper=gripper,
+            joints=list(spec.joints) if spec.joints is not None else None,
+            group=urdf.group,
+            fixed=dict(urdf.fixed),
+            package_dirs=package_dirs,
+            collision=urdf.collision,
             base_dir=str(base),
         ),
         [],

@@ -7,7 +7,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Discriminator, Field, Tag
 
 from paci_cli.spec.common import Identifier, JointVector, StrictModel, Vec3
-from paci_cli.spec.geometry import Pose
+from paci_cli.spec.geometry import Branch, Pose
 
 
 class JointTarget(StrictModel):
@@ -17,9 +17,14 @@ class JointTarget(StrictModel):
 
 
 class PoseTarget(StrictModel):
-    """A tool pose in the robot base frame; solved by inverse kinematics."""
+    """A tool pose in the robot base frame; solved by inverse kinematics.
+
+    ``near`` and ``branch`` pin the IK solution as for a location (see ``Location``).
+    """
 
     pose: Pose
+    near: JointVector | None = None
+    branch: Branch | None = None
 
 
 class LocationTarget(StrictModel):
@@ -27,6 +32,10 @@ class LocationTarget(StrictModel):
 
     location: Identifier
     offset: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    near: JointVector | None = None
+    """Overrides the location's ``near``."""
+    branch: Branch | None = None
+    """Overrides the location's ``branch``."""
 
 
 def _target_tag(value: Any) -> str | None:

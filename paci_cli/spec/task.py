@@ -31,11 +31,16 @@ class Units(StrictModel):
 
 
 class Gripper(StrictModel):
-    """The gripper of a URDF robot: opening range [m] and finger speed [m/s]."""
+    """The gripper of a URDF robot: opening range [m], speed [m/s], the finger joints it drives."""
 
     min_width: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
     max_width: PositiveFloat
     speed: PositiveFloat
+    joints: list[Identifier] = Field(default_factory=list)
+    """URDF finger joints set to ``joint_offset + joint_per_width * width`` (mimics follow)."""
+    joint_per_width: FiniteFloat = 0.5
+    """Finger joint value per metre of opening (0.5: two fingers, each moving half the width)."""
+    joint_offset: FiniteFloat = 0.0
 
 
 class UrdfRobot(StrictModel):
@@ -50,6 +55,12 @@ class UrdfRobot(StrictModel):
     velocity_limits: JointVector | None = None
     """Overrides the URDF's joint velocity limits (file's angle unit per s)."""
     gripper: Gripper | None = None
+    group: Identifier | None = None
+    """SRDF group of the planning joints (when ``robot.joints`` is not given)."""
+    fixed: dict[Identifier, FiniteFloat] = Field(default_factory=dict)
+    """Values (rad or m) of joints outside the planning group; 0 when not given."""
+    collision: Literal["convex", "mesh"] = "convex"
+    """``convex``: collision meshes replaced by their convex hulls (fast); ``mesh``: as they are."""
 
 
 class RobotSpec(StrictModel):
@@ -59,6 +70,10 @@ class RobotSpec(StrictModel):
     """A built-in model name (``edo``) or ``{urdf: ...}``."""
     home: JointVector | None = None
     """Home configuration (file's angle unit); the model's own when omitted."""
+    joints: Annotated[list[Identifier], Field(min_length=1)] | None = None
+    """Planning joints of a URDF robot, in chain order; others are fixed or the gripper's."""
+    package_dirs: list[Annotated[str, Field(min_length=1)]] = Field(default_factory=list)
+    """Folders (relative to the task file) that ``package://`` mesh paths resolve from first."""
     velocity_scale: Scale = 1.0
     acceleration_scale: Scale = 1.0
 

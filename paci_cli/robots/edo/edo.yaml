@@ -3,6 +3,7 @@
 name: edo
 urdf: edo.urdf
 tool_frame: tcp
+joints: [joint_1, joint_2, joint_3, joint_4, joint_5, joint_6]
 home: [0, 0, 0, 0, 0, 0]
 # 45.6 deg/s^2 (J1-J3) and 67.2 deg/s^2 (J4-J6): full speed within $MTR_ACC_TIME = 0.5 s.
 acceleration_limits: [0.795870139, 0.795870139, 0.795870139, 1.172861257, 1.172861257, 1.172861257]

@@ -1,0 +1,155 @@
+"""Kinematic checks of validate: IK branches (shown, pinned, warned about), the planner's
+clearance margin, unused locations, gripper directions, and derived tasks' own lines."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from paci_cli.kin.ik_edo import branch_of
+from paci_cli.spec.load import load_task
+from paci_cli.spec.validation import check_task
+from tests.conftest import write
+
+HEAD = """version: 1
+name: t
+units: {angles: deg}
+robot: {model: edo}
+scene:
+  obstacles:
+    - {name: table, kind: box, size: [1.2, 1.0, 0.04], pose: {xyz: [0.25, 0, -0.02]}}
+  locations:
+"""
+
+
+def _check(tmp_path, locations: str, segments: str, name: str = "t.yaml"):
+    path = write(tmp_path, name, HEAD + locations + "segments:\n" + segments)
+    problems, resolution = check_task(load_task(path))
+    return [(p.line, p.severity, p.code) for p in problems], problems, resolution
+
+
+def _goal(location: str, extra: str = "") -> str:
+    return (
+        f"  - id: to-{location}\n"
+        f"    plan: {{technique: user_defined, goal: {{location: {location}{extra}}}}}\n"
+        "    behavior: limited_time_stop\n"
+    )
+
+
+# From home, rpy [180, 0, 0] here is nearest on the back branch: J1 = 146 deg, J2 = -52 deg.
+FLIP = "    P: {xyz: [0.30, -0.20, 0.05], rpy: [180, 0, 0]}\n"
+
+
+def test_a_nearest_solution_on_another_branch_with_a_long_swing_is_warned(tmp_path):
+    found, problems, resolution = _check(tmp_path, FLIP, _goal("P"))
+    assert found == [(12, "warning", "ik-branch")]
+    assert "branch back/up/flip, the arm comes from front/up/noflip" in problems[0].message
+    q = resolution.segments[0].end
+    assert branch_of(q)["shoulder"] == "back" and np.degrees(q[0]) == pytest.approx(146.3, abs=0.1)
+
+
+@pytest.mark.parametrize(
+    "pin",
+    [
+        "    P: {xyz: [0.30, -0.20, 0.05], rpy: [180, 0, 0], branch: {shoulder: front}}\n",
+        "    P: {xyz: [0.30, -0.20, 0.05], rpy: [180, 0, 0], near: [-30, 50, 70, 0, 60, 0]}\n",
+    ],
+    ids=["branch", "near"],
+)
+def test_a_location_can_pin_the_branch_by_flags_or_a_seed(tmp_path, pin):
+    found, _, resolution = _check(tmp_path, pin, _goal("P"))
+    assert found == []
+    q = resolution.segments[0].end
+    assert branch_of(q) == {"shoulder": "front", "elbow": "up", "wrist": "noflip"}
+    assert np.degrees(q[0]) == pytest.approx(-33.7, abs=0.1)
+
+
+def test_a_target_pin_overrides_the_location(tmp_path):
+    pinned = "    P: {xyz: [0.30, -0.20, 0.05], rpy: [180, 0, 0], branch: {shoulder: front}}\n"
+    found, _, resolution = _check(tmp_path, pinned, _goal("P", ", branch: {shoulder: back}"))
+    assert found == []
+    assert branch_of(resolution.segments[0].end)["shoulder"] == "back"
+
+
+def test_a_branch_no_solution_has_is_an_error_naming_the_solutions(tmp_path):
+    located = "    P: {xyz: [0.30, -0.20, 0.05], rpy: [180, 0, 0], branch: {elbow: down}}\n"
+    found, problems, _ = _check(tmp_path, located, _goal("P"))
+    assert found == [(9, "error", "ik-branch")]  # at the location's branch
+    assert "on branch elbow down (solutions: back/up/flip, front/up/noflip)" in problems[0].message
+
+
+def test_branch_flags_need_a_robot_with_named_branches(tmp_path):
+    text = (HEAD + FLIP + "segments:\n" + _goal("P", ", branch: {shoulder: front}")).replace(
+        "robot: {model: edo}", "robot: {model: ur5}"
+    )
+    problems, _ = check_task(load_task(write(tmp_path, "t.yaml", text)))
+    assert ("ik-branch", "robot 'ur5' has no named IK branches") in [
+        (p.code, p.message.split(": ", 1)[1]) for p in problems
+    ]
+
+
+def test_a_link_within_the_planning_margin_of_an_obstacle_is_warned(tmp_path):
+    # the fingers end a few mm above the table top: closer than the 1 cm planning margin
+    low = "    A: {xyz: [0.40, 0.10, 0.020], rpy: [0, 180, 0]}\n"
+    found, problems, _ = _check(tmp_path, low, _goal("A"))
+    assert found == [(12, "warning", "planning-margin")]
+    assert (
+        "within 1 cm (the clearance planned motions keep) of an obstacle: gripper with table"
+        in (problems[0].message)
+    )
+
+
+def test_locations_no_segment_uses_are_checked_too(tmp_path):
+    locations = (
+        "    A: {xyz: [0.30, -0.25, 0.10], rpy: [0, 180, -39.8]}\n"
+        "    FAR: {xyz: [0.90, 0.0, 0.10], rpy: [0, 180, 0]}\n"
+        "    LOW: {xyz: [0.40, 0.10, 0.005], rpy: [0, 180, 0]}\n"
+    )
+    found, problems, _ = _check(tmp_path, locations, _goal("A"))
+    assert found == [(10, "error", "unreachable"), (11, "error", "collision")]
+    assert problems[0].message.startswith("location 'FAR' (used by no segment): no joint")
+
+
+def test_open_must_widen_and_close_narrow(tmp_path):
+    segments = "".join(
+        f"  - id: {sid}\n"
+        f"    plan: {{technique: tool_operation, action: {action}, width: {width}}}\n"
+        "    behavior: robot_trajectory_restrictive\n"
+        for sid, action, width in [
+            ("grip", "close", 0.03),
+            ("wider", "close", 0.05),
+            ("release", "open", 0.06),
+            ("narrower", "open", 0.04),
+            ("again", "open", 0.04),
+        ]
+    )
+    found, problems, _ = _check(
+        tmp_path, "    A: {xyz: [0.40, 0.10, 0.10], rpy: [0, 180, 0]}\n", segments
+    )
+    assert found == [
+        (15, "error", "gripper-direction"),
+        (21, "error", "gripper-direction"),
+        (24, "error", "gripper-direction"),
+    ]
+    assert problems[0].message == (
+        "segment 'wider': close to 0.05 m does not narrow the gripper: it is 0.03 m wide after "
+        "segment 'grip'"
+    )
+
+
+def test_a_derived_task_gets_kinematic_errors_at_its_own_lines(tmp_path):
+    write(
+        tmp_path,
+        "parent.yaml",
+        HEAD + "    A: {xyz: [0.30, -0.25, 0.10], rpy: [0, 180, -39.8]}\nsegments:\n" + _goal("A"),
+    )
+    child = write(
+        tmp_path,
+        "child.yaml",
+        "version: 1\nname: child\nextends: parent.yaml\nunits: {angles: deg}\n"
+        "scene:\n  locations:\n    A: {xyz: [0.90, -0.25, 0.10], rpy: [0, 180, -39.8]}\n",
+    )
+    problems, _ = check_task(load_task(child))
+    assert [(p.file.endswith("child.yaml"), p.line, p.code) for p in problems] == [
+        (True, 7, "unreachable")
+    ]
