@@ -359,6 +359,60 @@ def _warm_compile_ms(task: Path) -> float:
     return statistics.median(compile_loaded(loaded).timings["total_s"] * 1e3 for _ in range(5))
 
 
+ROBOT_TASKS = {
+    "edo": EXAMPLE,
+    "panda": ROOT / "examples" / "robots" / "panda.yaml",
+    "ur5": ROOT / "examples" / "robots" / "ur5.yaml",
+}
+
+
+def bench_robot_geometry(name: str, collision: str = "convex") -> dict[str, object]:
+    """Collision check and distance query per call for one robot in its example task's scene."""
+    from paci_cli.kin.collision import CapsuleSet, CollisionWorld, DistanceQuery
+    from paci_cli.kin.robot import load_robot
+    from paci_cli.robots import builtin_description
+    from paci_cli.spec.configurations import obstacle_shapes
+    from paci_cli.spec.load import load_task
+
+    description = builtin_description(name)
+    if collision != description.collision:
+        description = description.model_copy(update={"collision": collision})
+    robot = load_robot(description)
+    world = CollisionWorld(robot, obstacle_shapes(load_task(ROBOT_TASKS[name]).task.scene))
+    rng = np.random.default_rng(0)
+    configurations = [rng.uniform(robot.lower, robot.upper) for _ in range(256)]
+    index = iter(range(10**9))
+
+    def next_q() -> np.ndarray:
+        return configurations[next(index) % len(configurations)]
+
+    human = CapsuleSet(
+        starts=np.array([[0.45, -0.3, 0.12], [0.8, 0.0, 0.0]]),
+        ends=np.array([[0.45, 0.0, 0.12], [0.8, 0.0, 0.6]]),
+        radii=np.array([0.045, 0.18]),
+    )
+    query = DistanceQuery(robot)
+    return {
+        "geometries": len(robot.geometries),
+        "collision_pairs": len(world.geometry.collisionPairs),
+        "collision_check_us": _per_call_us(lambda: world.in_collision(next_q()), 2000),
+        "distance_to_2_capsules_us": _per_call_us(lambda: query.min_distance(next_q(), human), 500),
+    }
+
+
+def bench_robots() -> dict[str, object]:
+    """Per shipped robot: collision and distance cost (convex hulls, and the raw meshes for the
+    mesh robots), and the warm compile of its example task."""
+    out: dict[str, object] = {}
+    for name, task in ROBOT_TASKS.items():
+        entry: dict[str, object] = {"convex": bench_robot_geometry(name)}
+        if name != "edo":  # the e.DO is capsules and boxes: no meshes
+            entry["mesh"] = bench_robot_geometry(name, "mesh")
+        entry["warm_compile_ms"] = _warm_compile_ms(task)
+        out[name] = entry
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
@@ -376,6 +430,7 @@ def main() -> None:
         "sweep": bench_sweep(),
         "edo": bench_edo(),
         "hov": bench_hov(),
+        "robots": bench_robots(),
     }
     from paci_cli.io import atomic_write_text
 

@@ -9,6 +9,7 @@ import numpy as np
 from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
 from paci_cli.kin.cartesian import LineFailed, follow_line
 from paci_cli.kin.planning import (
+    PLANNING_MARGIN,
     NoPathFound,
     PlannerOptions,
     densify,
@@ -33,12 +34,16 @@ def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) ->
     try:
         result = plan_joint_path(check, start, goal, job.robot.lower, job.robot.upper, options)
     except NoPathFound as exc:
-        raise SegmentFailed(
-            "no-path",
-            str(exc),
-            loc,
-            "raise planning_time, try another planner, or move the goal away from obstacles",
-        ) from None
+        padded = job.world.with_margin(PLANNING_MARGIN)
+        tight = [name for name, q in (("start", start), ("goal", goal)) if padded.in_collision(q)]
+        hint = (
+            f"the {' and the '.join(tight)} has a link within {PLANNING_MARGIN * 100:g} cm of an "
+            "obstacle (the clearance planned motions keep; validate warns planning-margin): "
+            "move it away"
+            if tight
+            else "raise planning_time, try another planner, or move the goal away from obstacles"
+        )
+        raise SegmentFailed("no-path", str(exc), loc, hint) from None
     s = job.stats
     job.stats = s.model_copy(
         update={

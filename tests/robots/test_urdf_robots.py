@@ -255,3 +255,17 @@ def test_the_shipped_robot_task_validates_compiles_and_stops_for_a_blocking_fore
     assert transfer["duration"] > transfer["nominal_duration"] + 1.0
     others = [s for s in result.summary["segments"] if s["id"] != "transfer-A-B"]
     assert all(s["stops"] == 0 for s in others)
+
+
+def test_every_shipped_robot_file_is_package_data():
+    import tomllib
+
+    from tests.conftest import ROOT
+
+    patterns = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "package-data"
+    ]["paci_cli"]
+    package = ROOT / "paci_cli"
+    covered = {p for pattern in patterns for p in package.glob(pattern)}
+    shipped = {p for p in ROBOTS_DIR.rglob("*") if p.is_file() and p.suffix not in (".py", ".pyc")}
+    assert shipped - covered == set()

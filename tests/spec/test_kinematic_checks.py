@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from paci_cli.kin.ik_edo import branch_of
 from paci_cli.spec.load import load_task
@@ -153,3 +155,32 @@ def test_a_derived_task_gets_kinematic_errors_at_its_own_lines(tmp_path):
     assert [(p.file.endswith("child.yaml"), p.line, p.code) for p in problems] == [
         (True, 7, "unreachable")
     ]
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.sampled_from(["open", "close"]), st.integers(0, 80).map(lambda mm: mm / 1000)),
+        min_size=1,
+        max_size=6,
+    )
+)
+def test_exactly_the_operations_that_move_the_wrong_way_or_not_at_all_are_flagged(
+    tmp_path_factory, ops
+):
+    lines = ["version: 1", "name: g", "segments:"]
+    for k, (action, width) in enumerate(ops):
+        lines += [
+            f"  - id: s{k}",
+            f"    plan: {{technique: tool_operation, action: {action}, width: {width}}}",
+            "    behavior: robot_trajectory_restrictive",
+        ]
+    path = write(tmp_path_factory.mktemp("g"), "g.yaml", "\n".join(lines) + "\n")
+    problems, _ = check_task(load_task(path), kinematics=False)
+    flagged = {p.message.split("'")[1] for p in problems if p.code == "gripper-direction"}
+    expected, width_now = set(), 0.08
+    for k, (action, width) in enumerate(ops):
+        if (width <= width_now) if action == "open" else (width >= width_now):
+            expected.add(f"s{k}")
+        width_now = width
+    assert flagged == expected
