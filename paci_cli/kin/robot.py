@@ -98,6 +98,11 @@ class RobotModel:
             elif description.collision == "convex" and isinstance(obj.geometry, coal.BVHModelBase):
                 obj.geometry.buildConvexHull(True, "Qt")
                 obj.geometry = obj.geometry.convex
+        if not any(o.parentJoint != 0 for o in self.collision_model.geometryObjects):
+            raise RobotModelError(
+                f"{urdf_path}: no moving link has <collision> geometry, so paci could check no "
+                "collision (visual geometry is not used)"
+            )
         self.meshes = prepared.meshes
         self._mimics = [j for j in prepared.joints if j.mimic is not None]
         self.data = self.model.createData()

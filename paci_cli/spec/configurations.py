@@ -29,6 +29,10 @@ Loc = tuple[str | int, ...]
 BRANCH_SWITCH_SWING = 1.0
 """[rad]: a change of IK branch whose largest joint motion exceeds this is warned about."""
 
+RECONFIGURATION_MOVE = 0.10
+"""[m]: numerical-IK robots: a joint swing over BRANCH_SWITCH_SWING for a tool move shorter than
+this is warned about (the arm reconfigures rather than moves)."""
+
 
 def _joints_text(q: FloatArray, scale: float) -> str:
     unit = "deg" if abs(scale - math.pi / 180.0) < 1e-12 else "rad"
@@ -276,28 +280,47 @@ class ConfigurationResolver:
         )
 
     def check_branch_switch(self, loc: Loc, previous: FloatArray, q: FloatArray, what: str) -> None:
-        """Warn when the nearest solution is on another e.DO branch, far from ``previous``."""
-        if self.robot.description.analytic_ik != "edo" or len(previous) != len(q):
-            return
-        from paci_cli.kin.ik_edo import branch_of, branch_text
+        """Warn when the chosen solution is likely another IK branch than ``previous``'s.
 
-        before, after = branch_of(previous), branch_of(q)
-        swing = float(np.max(np.abs(q - previous)))
-        if before == after or swing < BRANCH_SWITCH_SWING:
+        The e.DO names its branches: a change of branch with a joint swing over
+        :data:`BRANCH_SWITCH_SWING` is warned about. Robots with numerical IK have no names; a
+        swing over that much for a tool move shorter than :data:`RECONFIGURATION_MOVE` is.
+        """
+        if len(previous) != len(q):
             return
-        self.problems.append(
-            replace(
-                self.loaded.diagnostic(
-                    loc,
-                    "ik-branch",
-                    f"{what}: the nearest IK solution is on branch {branch_text(after)}, the "
-                    f"arm comes from {branch_text(before)}: joints swing up to "
-                    f"{format_angle(swing, self.scale)}: {_joints_text(q, self.scale)}",
-                    "pin a branch (`branch: {shoulder: front, elbow: up, wrist: noflip}`) or a "
-                    "seed (`near: [...]`) on the target or location, or change its rpy",
-                ),
-                severity="warning",
+        swing = float(np.max(np.abs(q - previous)))
+        if swing < BRANCH_SWITCH_SWING:
+            return
+        hint = "pin a seed (`near: [...]`) on the target or location, or change its rpy"
+        if self.robot.description.analytic_ik == "edo":
+            from paci_cli.kin.ik_edo import branch_of, branch_text
+
+            before, after = branch_of(previous), branch_of(q)
+            if before == after:
+                return
+            message = (
+                f"{what}: the nearest IK solution is on branch {branch_text(after)}, the arm "
+                f"comes from {branch_text(before)}: joints swing up to "
+                f"{format_angle(swing, self.scale)}: {_joints_text(q, self.scale)}"
             )
+            hint = "pin a branch (`branch: {shoulder: front, elbow: up, wrist: noflip}`) or a " + (
+                hint.removeprefix("pin ")
+            )
+        else:
+            moved = float(
+                np.linalg.norm(
+                    self.robot.tool_pose(q).translation - self.robot.tool_pose(previous).translation
+                )
+            )
+            if moved >= RECONFIGURATION_MOVE:
+                return
+            message = (
+                f"{what}: the IK solution swings a joint {format_angle(swing, self.scale)} for a "
+                f"tool move of {moved:.3f} m, probably onto another IK branch: "
+                f"{_joints_text(q, self.scale)}"
+            )
+        self.problems.append(
+            replace(self.loaded.diagnostic(loc, "ik-branch", message, hint), severity="warning")
         )
 
     def resolve_task(self) -> tuple[FloatArray, list[SegmentConfigurations | None]]:

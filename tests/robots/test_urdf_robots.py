@@ -269,3 +269,42 @@ def test_every_shipped_robot_file_is_package_data():
     covered = {p for pattern in patterns for p in package.glob(pattern)}
     shipped = {p for p in ROBOTS_DIR.rglob("*") if p.is_file() and p.suffix not in (".py", ".pyc")}
     assert shipped - covered == set()
+
+
+@pytest.mark.parametrize(
+    ("folder", "urdf", "package"),
+    [
+        ("panda", "panda.urdf", "panda_description"),
+        ("ur5", "ur5.urdf", "ur_description"),
+    ],
+)
+def test_the_installed_example_robot_data_layout_loads_with_no_search_path(
+    tmp_path, folder, urdf, package
+):
+    """example-robot-data installs robots/PKG/urdf/X.urdf under share/example-robot-data, with
+    package://example-robot-data/robots/PKG/meshes/...: the URDF's parent folders find them."""
+    share = tmp_path / "cmeel.prefix" / "share"
+    shutil.copytree(ROBOTS_DIR / folder / "example-robot-data", share / "example-robot-data")
+    target = share / "example-robot-data" / "robots" / package / "urdf" / urdf
+    target.parent.mkdir(parents=True)
+    shutil.copy(ROBOTS_DIR / folder / urdf, target)
+    builtin = builtin_description(folder)
+    description = builtin.model_copy(
+        update={"urdf": str(target), "package_dirs": [], "base_dir": str(ROBOTS_DIR / folder)}
+    )
+    robot = RobotModel(description)
+    assert robot.joint_names == builtin.joints
+    assert all(str(m).startswith(str(share)) for m in robot.meshes)
+
+
+def test_a_robot_without_collision_geometry_is_refused(tmp_path):
+    urdf = write(
+        tmp_path,
+        "two.urdf",
+        _two_link().replace("<collision>", "<visual>").replace("</collision>", "</visual>"),
+    )
+    description = RobotDescription(
+        name="two", urdf=str(urdf), tool_frame="tip", acceleration_limits=[1.0]
+    )
+    with pytest.raises(RobotModelError, match="no moving link has <collision> geometry"):
+        RobotModel(description)

@@ -184,3 +184,35 @@ def test_exactly_the_operations_that_move_the_wrong_way_or_not_at_all_are_flagge
             expected.add(f"s{k}")
         width_now = width
     assert flagged == expected
+
+
+def test_a_numerical_ik_robot_is_warned_when_a_short_tool_move_swings_a_joint(tmp_path):
+    import pinocchio as pin
+
+    from paci_cli.kin.robot import load_robot
+    from paci_cli.robots import builtin_description
+
+    ur5 = load_robot(builtin_description("ur5"))
+    start = np.radians([0, -90, 90, -90, -90, 170])
+    # the same tool position turned 20 deg further about the tool axis: wrist 3 at 190 deg is
+    # beyond its 180 deg limit, so the solution is at -170 deg, a 340 deg swing
+    pose = ur5.tool_pose(np.radians([0, -90, 90, -90, -90, 190]))
+    xyz = ", ".join(f"{v:.6f}" for v in pose.translation)
+    rpy = ", ".join(f"{v:.6f}" for v in np.degrees(pin.rpy.matrixToRpy(pose.rotation)))
+    text = f"""version: 1
+name: t
+units: {{angles: deg}}
+robot: {{model: ur5}}
+segments:
+  - id: wrist-up
+    plan: {{technique: user_defined, goal: {{joints: [0, -90, 90, -90, -90, 170]}}}}
+    behavior: limited_time_stop
+  - id: turn
+    plan: {{technique: user_defined, goal: {{pose: {{xyz: [{xyz}], rpy: [{rpy}]}}}}}}
+    behavior: limited_time_stop
+"""
+    problems, resolution = check_task(load_task(write(tmp_path, "t.yaml", text)))
+    assert [(p.line, p.severity, p.code) for p in problems] == [(10, "warning", "ik-branch")]
+    assert "swings a joint 340 deg for a tool move of 0.000 m" in problems[0].message
+    assert np.degrees(resolution.segments[1].end[5]) == pytest.approx(-170, abs=0.1)
+    assert np.allclose(resolution.segments[0].end, start)
