@@ -24,7 +24,7 @@ scene:
 defaults:
   reaction_distance: 0.15
   inflation_radius: 0.10
-  planning_time: 1.0
+  planning_budget: 20000    # validity checks per planned motion
 
 segments:
   - id: approach-A

@@ -11,6 +11,7 @@ from paci_cli.kin.cartesian import LineFailed, follow_line
 from paci_cli.kin.planning import (
     PLANNING_MARGIN,
     NoPathFound,
+    PlannerGuardExceeded,
     PlannerOptions,
     densify,
     padded_check,
@@ -29,7 +30,9 @@ def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) ->
 
     Motions keep a clearance margin from obstacles (see :func:`kin.planning.padded_check`).
     """
-    options = PlannerOptions(planner=job.planner, time_limit=job.planning_time, seed=job.seed)
+    options = PlannerOptions(
+        planner=job.planner, budget=job.planning_budget, guard=job.planning_time, seed=job.seed
+    )
     check = padded_check(job.world, start, goal)
     try:
         result = plan_joint_path(check, start, goal, job.robot.lower, job.robot.upper, options)
@@ -41,9 +44,16 @@ def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) ->
             "obstacle (the clearance planned motions keep; validate warns planning-margin): "
             "move it away"
             if tight
-            else "raise planning_time, try another planner, or move the goal away from obstacles"
+            else "raise planning_budget, try another planner, or move the goal away from obstacles"
         )
         raise SegmentFailed("no-path", str(exc), loc, hint) from None
+    except PlannerGuardExceeded as exc:
+        raise SegmentFailed(
+            "planner-guard",
+            str(exc),
+            loc,
+            "raise planning_time (the guard), or lower planning_budget",
+        ) from None
     s = job.stats
     job.stats = s.model_copy(
         update={
