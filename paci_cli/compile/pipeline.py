@@ -210,6 +210,8 @@ def compile_loaded(
     for index, segment in enumerate(task.segments):
         configs = resolution.segments[index]
         assert configs is not None  # every target resolved: there were no problems
+        if width is not None:  # the fingers where the last open/close left them
+            compiler.world.set_gripper_width(width)
         behavior = _behavior_ref(segment.behavior, loaded)
         source = loaded.mark("segments", index)
         explicit_start = segment.plan.start_target() is not None

@@ -70,15 +70,21 @@ class CollisionWorld:
     """
 
     def __init__(
-        self, robot: RobotModel, obstacles: Sequence[ObstacleShape], margin: float = 0.0
+        self,
+        robot: RobotModel,
+        obstacles: Sequence[ObstacleShape],
+        margin: float = 0.0,
+        gripper_width: float | None = None,
     ) -> None:
         """Build the world.
 
         With ``margin`` [m], robot shapes closer than it to an obstacle count as colliding
-        (self-collision stays exact).
+        (self-collision stays exact). ``gripper_width`` [m] places the fingers (default: the
+        gripper's full opening, as the robot model holds them).
         """
         self.robot = robot
         self.margin = margin
+        self.gripper_width: float | None = None
         self.obstacles = list(obstacles)
         self.model = robot.model
         self.data = robot.model.createData()
@@ -108,9 +114,18 @@ class CollisionWorld:
             for k in range(len(robot.self_pairs), len(requests)):
                 requests[k].security_margin = margin
 
+        if gripper_width is not None:
+            self.set_gripper_width(gripper_width)
+
     def with_margin(self, margin: float) -> CollisionWorld:
-        """The same robot and obstacles, with another security margin [m]."""
-        return CollisionWorld(self.robot, self.obstacles, margin)
+        """The same robot, obstacles and gripper width, with another security margin [m]."""
+        return CollisionWorld(self.robot, self.obstacles, margin, self.gripper_width)
+
+    def set_gripper_width(self, width: float) -> None:
+        """Move the fingers to opening ``width`` [m] (robots whose URDF models them)."""
+        for index, placement in self.robot.finger_placements(width):
+            self.geometry.geometryObjects[index].placement = placement
+        self.gripper_width = width
 
     def in_collision(self, q: FloatArray) -> bool:
         """True when configuration ``q`` [rad] collides (stops at the first contact)."""

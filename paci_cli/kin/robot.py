@@ -75,6 +75,7 @@ class RobotModel:
             joint = full.joints[full.getJointId(name)]
             reference[joint.idx_q] = value
         locked = [full.getJointId(name) for name in self.driven]
+        self._reference = reference
         if locked:
             self.model, self.collision_model = pin.buildReducedModel(
                 full, full_geometry, locked, reference
@@ -105,6 +106,7 @@ class RobotModel:
             )
         self.meshes = prepared.meshes
         self._mimics = [j for j in prepared.joints if j.mimic is not None]
+        self._fingers = self._finger_geometries(full_geometry)
         self.data = self.model.createData()
         self.nq: int = self.model.nq
         self.joint_names: list[str] = list(self.model.names)[1:]
@@ -154,6 +156,49 @@ class RobotModel:
             if joint.mimic in leaders:
                 out[joint.name] = joint.multiplier * leaders[joint.mimic] + joint.offset
         return out
+
+    def _finger_geometries(self, full_geometry: Any) -> list[tuple[int, int, int, Any]]:
+        """Geometries the gripper moves: (index, full-model joint, planning joint, placement).
+
+        The placement is the shape's in the frame of the gripper joint that carries it.
+        """
+        full = self.full_model
+        moved = set(self.gripper_joints(0.0))
+        out = []
+        for index, obj in enumerate(full_geometry.geometryObjects):
+            joint = obj.parentJoint
+            carrier = joint
+            while carrier > 0 and full.names[carrier] not in moved:
+                carrier = full.parents[carrier]
+            if carrier == 0:
+                continue
+            parent = carrier
+            while parent > 0 and full.names[parent] not in self.planning_joints:
+                parent = full.parents[parent]
+            reduced = self.collision_model.geometryObjects[index]
+            if reduced.name != obj.name:  # pragma: no cover - pinocchio keeps the order
+                raise RobotModelError(f"{self.name}: geometry order changed while reducing")
+            out.append((index, joint, parent, obj.placement.copy()))
+        return out
+
+    def finger_placements(self, width: float) -> list[tuple[int, Any]]:
+        """Placements of the shapes the gripper moves, with the gripper open ``width`` [m].
+
+        Each is (geometry index, ``pin.SE3`` in its planning joint's frame); empty for a
+        gripper without finger joints.
+        """
+        if not self._fingers:
+            return []
+        full = self.full_model
+        q = self._reference.copy()
+        for name, value in self.gripper_joints(width).items():
+            q[full.joints[full.getJointId(name)].idx_q] = value
+        data = full.createData()
+        pin.forwardKinematics(full, data, q)
+        return [
+            (index, data.oMi[parent].actInv(data.oMi[joint]) * placement)
+            for index, joint, parent, placement in self._fingers
+        ]
 
     def _vector(self, values: list[float], what: str) -> FloatArray:
         if len(values) != self.nq:

@@ -337,7 +337,17 @@ class ConfigurationResolver:
             self.check_free(home_loc, home, "robot.home")
         current = home
         out: list[SegmentConfigurations | None] = []
+        gripper = self.robot.gripper
         for i, segment in enumerate(task.segments):
+            width = getattr(segment.plan, "width", None)
+            # out of range: check_gripper reports it
+            if (
+                gripper is not None
+                and width is not None
+                and gripper.min_width <= width <= (gripper.max_width)
+            ):
+                self.world.set_gripper_width(width)
+                self.margin_world.set_gripper_width(width)
             plan_loc: Loc = ("segments", i, "plan")
             name = f"segment '{segment.id}'"
             start_target = segment.plan.start_target()
@@ -358,6 +368,9 @@ class ConfigurationResolver:
                 configs.targets.append(q)
                 current = q
             out.append(configs if ok else None)
+        if gripper is not None:  # unused locations are checked with the gripper open
+            self.world.set_gripper_width(gripper.max_width)
+            self.margin_world.set_gripper_width(gripper.max_width)
         self.check_unused_locations(home)
         return home, out
 

@@ -308,3 +308,34 @@ def test_a_robot_without_collision_geometry_is_refused(tmp_path):
     )
     with pytest.raises(RobotModelError, match="no moving link has <collision> geometry"):
         RobotModel(description)
+
+
+def test_the_collision_fingers_follow_the_gripper_width():
+    from paci_cli.kin.collision import ObstacleShape
+
+    robot = load_robot(builtin_description("panda"))
+    q = robot.home
+    tip = robot.collision_model.geometryObjects
+    left = next(i for i, o in enumerate(tip) if o.name == "panda_leftfinger_3")
+    right = next(i for i, o in enumerate(tip) if o.name == "panda_rightfinger_3")
+    world = CollisionWorld(robot, [])
+
+    def gap() -> float:
+        g = world.geometry.geometryObjects
+        return float(np.linalg.norm(g[left].placement.translation - g[right].placement.translation))
+
+    open_gap = gap()
+    world.set_gripper_width(0.02)
+    assert open_gap - gap() == pytest.approx(0.06, abs=1e-9)  # each finger moved 30 mm in
+    # a 1 cm cube beside the open left fingertip: in contact open, free once closed
+    import pinocchio as pin
+
+    pin.framesForwardKinematics(robot.model, robot.data, q)
+    at_full = robot.finger_placements(0.08)
+    tip_pose = robot.data.oMi[tip[left].parentJoint] * dict(at_full)[left]
+    cube = ObstacleShape("cube", "box", (0.01, 0.01, 0.01), tuple(tip_pose.translation))
+    world = CollisionWorld(robot, [cube])
+    assert world.in_collision(q)
+    world.set_gripper_width(0.0)
+    assert not world.in_collision(q)
+    assert world.with_margin(0.001).gripper_width == 0.0
