@@ -26,15 +26,16 @@ def describe_robot(loaded: LoadedTask) -> tuple[RobotDescription | None, list[Di
                     ("robot", "model"), "unknown-robot", f"no built-in robot '{spec.model}'", hint
                 )
             ]
-        if spec.joints is not None:
-            return None, [
-                loaded.diagnostic(
-                    ("robot", "joints"),
-                    "robot-model",
-                    f"robot.joints applies to URDF robots; '{spec.model}' plans its own joints",
-                    "remove robot.joints, or give robot.model as {urdf: ...}",
-                )
-            ]
+        for key, value in (("joints", spec.joints), ("package_dirs", spec.package_dirs)):
+            if value:
+                return None, [
+                    loaded.diagnostic(
+                        ("robot", key),
+                        "robot-model",
+                        f"robot.{key} applies to URDF robots; built-in '{spec.model}' has its own",
+                        f"remove robot.{key}, or give robot.model as {{urdf: ...}}",
+                    )
+                ]
         return builtin_description(spec.model), []
     urdf = spec.model
     problems: list[Diagnostic] = []

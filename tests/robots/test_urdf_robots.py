@@ -239,6 +239,8 @@ def test_the_shipped_robot_task_validates_compiles_and_stops_for_a_blocking_fore
     assert problems == []
     out = tmp_path / "plan.json"
     compile_task(task, out)
+    compile_task(task, tmp_path / "again.json")
+    assert out.read_bytes() == (tmp_path / "again.json").read_bytes()  # same task, same plan
     plan = read_plan(out)
     assert plan.robot.name == name
     tools = [s.tool for s in plan.segments if s.tool is not None]

@@ -216,3 +216,16 @@ segments:
     assert "swings a joint 340 deg for a tool move of 0.000 m" in problems[0].message
     assert np.degrees(resolution.segments[1].end[5]) == pytest.approx(-170, abs=0.1)
     assert np.allclose(resolution.segments[0].end, start)
+
+
+def test_a_near_seed_of_the_wrong_length_and_urdf_only_fields_on_a_builtin_are_located(tmp_path):
+    near = "    P: {xyz: [0.30, -0.20, 0.05], rpy: [180, 0, 0], near: [0, 40, 50]}\n"
+    found, problems, _ = _check(tmp_path, near, _goal("P"))
+    assert found == [(9, "error", "dof")]
+    assert "near has 3 joint values; robot 'edo' has 6 joints" in problems[0].message
+    text = HEAD.replace("robot: {model: edo}", "robot: {model: edo, joints: [joint_1]}")
+    text += "    A: {xyz: [0.3, 0, 0.1], rpy: [0, 180, 0]}\nsegments:\n" + _goal("A")
+    problems, _ = check_task(load_task(write(tmp_path, "b.yaml", text)))
+    assert [(p.line, p.code, p.message) for p in problems] == [
+        (4, "robot-model", "robot.joints applies to URDF robots; built-in 'edo' has its own")
+    ]
