@@ -92,9 +92,8 @@ def resolve_mesh(filename: str, urdf_path: Path, search: Sequence[Path]) -> Path
         rest = filename[len("package://") :]
         package, _, inner = rest.partition("/")
         for folder in search:
-            for candidate in (folder / package / inner, folder / inner):
-                if candidate.is_file():
-                    return candidate.resolve()
+            if (folder / package / inner).is_file():
+                return (folder / package / inner).resolve()
             if folder.name == package and (folder / inner).is_file():
                 return (folder / inner).resolve()
         return None

@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from paci_cli.errors import Diagnostic
-from paci_cli.kin.collision import CollisionWorld, ObstacleShape
+from paci_cli.kin.collision import CollisionWorld, Contact, ObstacleShape
 from paci_cli.kin.ik import IkFailed, IkOptions, solve_ik
 from paci_cli.kin.planning import PLANNING_MARGIN
 from paci_cli.kin.robot import FloatArray, RobotModel
@@ -140,14 +140,25 @@ class ConfigurationResolver:
         """Check that ``q`` is free of collision; report the colliding pairs at ``loc``."""
         if not self.world.in_collision(q):
             return True
-        contacts = ", ".join(str(c) for c in self.world.contacts(q))
+        found = self.world.contacts(q)
+        contacts = ", ".join(str(c) for c in found)
         self._problem(
-            loc,
+            self._obstacle_or(loc, found),
             "collision",
             f"{what} is in collision: {contacts}",
             "move the target away from the obstacle, or change the tool orientation",
         )
         return False
+
+    def _obstacle_or(self, loc: Loc, contacts: list[Contact]) -> Loc:
+        """``loc``, or an obstacle in contact that a more derived file wrote (see below)."""
+        names = {c.second for c in contacts} | {c.first for c in contacts}
+        obstacles = [
+            ("scene", "obstacles", k, "pose")
+            for k, o in enumerate(self.loaded.task.scene.obstacles)
+            if o.name in names
+        ]
+        return self._most_derived(loc, *obstacles)
 
     def _most_derived(self, *locs: Loc) -> Loc:
         """Of places in the file chain, the one written in the most derived file (child first).
@@ -264,11 +275,12 @@ class ConfigurationResolver:
         """Warn when a robot link is within the planner's clearance margin of an obstacle."""
         if not self.margin_world.in_collision(q):
             return
-        contacts = ", ".join(str(c) for c in self.margin_world.contacts(q))
+        found = self.margin_world.contacts(q)
+        contacts = ", ".join(str(c) for c in found)
         self.problems.append(
             replace(
                 self.loaded.diagnostic(
-                    loc,
+                    self._obstacle_or(loc, found),
                     "planning-margin",
                     f"{what}: within {PLANNING_MARGIN * 100:g} cm (the clearance planned motions "
                     f"keep) of an obstacle: {contacts}",

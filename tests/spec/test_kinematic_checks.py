@@ -229,3 +229,25 @@ def test_a_near_seed_of_the_wrong_length_and_urdf_only_fields_on_a_builtin_are_l
     assert [(p.line, p.code, p.message) for p in problems] == [
         (4, "robot-model", "robot.joints applies to URDF robots; built-in 'edo' has its own")
     ]
+
+
+def test_a_derived_task_that_moves_an_obstacle_into_a_target_gets_the_error_at_the_obstacle(
+    tmp_path,
+):
+    write(
+        tmp_path,
+        "parent.yaml",
+        HEAD + "    A: {xyz: [0.30, -0.25, 0.10], rpy: [0, 180, -39.8]}\nsegments:\n" + _goal("A"),
+    )
+    child = write(
+        tmp_path,
+        "child.yaml",
+        "version: 1\nname: child\nextends: parent.yaml\nunits: {angles: deg}\nscene:\n"
+        "  obstacles:\n"
+        "    - {name: table, kind: box, size: [1.2, 1.0, 0.04], pose: {xyz: [0.25, 0, 0.09]}}\n",
+    )
+    problems, _ = check_task(load_task(child))
+    assert {(p.file.endswith("child.yaml"), p.line, p.code) for p in problems} == {
+        (True, 7, "collision")
+    }
+    assert any(p.message.startswith("segment 'to-A' goal is in collision") for p in problems)
