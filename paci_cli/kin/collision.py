@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import coal
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from paci_cli.kin.robot import FloatArray, RobotModel
@@ -278,3 +279,68 @@ def inflated_obstacles(capsules: CapsuleSet, inflation: float) -> list[ObstacleS
             )
         )
     return shapes
+
+
+def _outline_points(geometry: coal.CollisionGeometry, budget: int = 24) -> FloatArray:
+    """At most ``budget`` points whose convex hull approximates a shape, in its frame [m]."""
+    ring = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
+    circle = np.stack([np.cos(ring), np.sin(ring), np.zeros_like(ring)], axis=1)
+    if isinstance(geometry, coal.Box):
+        hx, hy, hz = (float(v) for v in geometry.halfSide)
+        corners = np.array(np.meshgrid([-hx, hx], [-hy, hy], [-hz, hz])).reshape(3, -1).T
+        return np.asarray(corners, dtype=float)
+    if isinstance(geometry, coal.Sphere):
+        r = float(geometry.radius)
+        return np.vstack([circle * r, [[0, 0, r], [0, 0, -r]]])
+    if isinstance(geometry, coal.Capsule | coal.Cylinder):
+        r, h = float(geometry.radius), float(geometry.halfLength)
+        rings = [circle * r + [0, 0, h], circle * r - [0, 0, h]]
+        poles = [[0, 0, h + r], [0, 0, -h - r]] if isinstance(geometry, coal.Capsule) else []
+        return np.vstack([*rings, *([np.array(poles)] if poles else [])])
+    if isinstance(geometry, coal.Convex):
+        points = np.asarray(geometry.points(), dtype=float)
+    elif isinstance(geometry, coal.BVHModelBase):
+        points = np.array([geometry.getVertex(k) for k in range(geometry.num_vertices)])
+    else:
+        return np.zeros((0, 3))
+    stride = max(1, len(points) // budget)
+    return points[::stride]
+
+
+def _hull_triangles(points: FloatArray) -> npt.NDArray[np.int64]:
+    """Triangles (vertex indices) of the convex hull of ``points``; none when it is flat."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        return np.asarray(ConvexHull(points).simplices, dtype=np.int64)
+    except (QhullError, ValueError):
+        return np.zeros((0, 3), dtype=np.int64)
+
+
+class ShapeOutlines:
+    """Each robot collision shape as the convex hull of a few points (for drawing).
+
+    Attributes:
+        shapes: (name, parent joint, placement in it, points [m], hull triangles) per shape.
+    """
+
+    def __init__(self, robot: RobotModel) -> None:
+        self.robot = robot
+        self.data = robot.model.createData()
+        self.shapes = []
+        for obj in robot.collision_model.geometryObjects:
+            points = _outline_points(obj.geometry)
+            triangles = _hull_triangles(points)
+            if len(triangles):
+                self.shapes.append(
+                    (obj.name, obj.parentJoint, obj.placement.copy(), points, triangles)
+                )
+
+    def at(self, q: FloatArray) -> list[tuple[str, FloatArray, npt.NDArray[np.int64]]]:
+        """(name, points in the base frame [m], triangles) per shape at ``q`` [rad]."""
+        pin.forwardKinematics(self.robot.model, self.data, q)
+        out = []
+        for name, joint, placement, points, triangles in self.shapes:
+            pose = self.data.oMi[joint] * placement
+            out.append((name, points @ pose.rotation.T + pose.translation, triangles))
+        return out

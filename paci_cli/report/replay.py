@@ -93,6 +93,27 @@ def replay_html(run: RunData, plan: Plan, robot: Any, out: Path) -> Path:
         return traces
 
     max_parts = max((len(p) for _, p in sensed), default=0)
+    from paci_cli.kin.collision import ShapeOutlines
+
+    outlines = ShapeOutlines(robot)  # the robot's collision shapes, as convex hulls of points
+
+    def shapes_at(q: np.ndarray) -> list[Any]:
+        return [
+            go.Mesh3d(
+                x=p[:, 0],
+                y=p[:, 1],
+                z=p[:, 2],
+                i=t[:, 0],
+                j=t[:, 1],
+                k=t[:, 2],
+                color="#1b9e77",
+                opacity=0.3,
+                name=name,
+                showlegend=False,
+                hoverinfo="name",
+            )
+            for name, p, t in outlines.at(q)
+        ]
 
     def frame_data(k: int) -> list[Any]:
         points = chain(q_all[k])
@@ -108,11 +129,12 @@ def replay_html(run: RunData, plan: Plan, robot: Any, out: Path) -> Path:
         human = human_at(times[k])
         while len(human) < max_parts:  # frames keep the same number of traces
             human.append(go.Scatter3d(x=[None], y=[None], z=[None], mode="lines", showlegend=False))
-        return [robot_trace, *human]
+        return [robot_trace, *human, *shapes_at(q_all[k])]
 
+    traced = 1 + max_parts + len(outlines.shapes)
     for k in indices:
         label = f"{times[k]:.1f}"
-        frames.append(go.Frame(data=frame_data(k), name=label, traces=list(range(1 + max_parts))))
+        frames.append(go.Frame(data=frame_data(k), name=label, traces=list(range(traced))))
     scene_traces = []
     for o in plan.scene:
         if o.kind == "box":

@@ -341,3 +341,27 @@ def test_the_collision_fingers_follow_the_gripper_width():
     world.set_gripper_width(0.0)
     assert not world.in_collision(q)
     assert world.with_margin(0.001).gripper_width == 0.0
+
+
+@pytest.mark.parametrize("name", ["edo", "panda", "ur5"])
+def test_the_drawn_outline_of_every_collision_shape_lies_on_the_shape(name):
+    import pinocchio as pin
+
+    from paci_cli.kin.collision import ShapeOutlines
+
+    robot = load_robot(builtin_description(name))
+    outlines = ShapeOutlines(robot)
+    assert len(outlines.shapes) == len(robot.geometries)  # every shape is drawn
+    q = np.random.default_rng(3).uniform(robot.lower, robot.upper)
+    data = robot.collision_model.createData()
+    pin.forwardKinematics(robot.model, robot.data, q)
+    pin.updateGeometryPlacements(robot.model, robot.data, robot.collision_model, data)
+    probe, request = coal.Sphere(1e-6), coal.DistanceRequest()
+    for index, (_, points, triangles) in enumerate(outlines.at(q)):
+        shape = robot.collision_model.geometryObjects[index].geometry
+        assert triangles.max() < len(points)
+        for p in points:
+            result = coal.DistanceResult()
+            at = coal.Transform3s(np.eye(3), p)
+            distance = coal.distance(shape, data.oMg[index], probe, at, request, result)
+            assert distance < 1e-4  # on the surface (or inside: mesh vertices of a hull)
