@@ -14,7 +14,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from paci_cli.errors import RobotModelError
-from paci_cli.kin.urdf import PreparedUrdf, prepare_urdf, srdf_group
+from paci_cli.kin.urdf import PreparedUrdf, default_planning_joints, prepare_urdf, srdf_group
 from paci_cli.robots import GripperDescription, RobotDescription
 
 FloatArray = npt.NDArray[np.float64]
@@ -296,7 +296,7 @@ def _planning_group(
         wanted = srdf_group(srdf_text, description.group, str(description.srdf))
         origin = f"SRDF group {description.group!r}"
     else:
-        wanted = [j.name for j in movable if j.mimic is None and j.name not in gripper]
+        wanted = default_planning_joints(prepared.joints, sorted(gripper))
         origin = "the URDF's movable joints"
     for name in wanted:
         if name not in by_name:

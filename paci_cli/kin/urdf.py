@@ -209,6 +209,31 @@ def prepare_urdf(urdf_xml: str, urdf_path: Path, package_dirs: Sequence[Path] = 
     return PreparedUrdf(ET.tostring(root, encoding="unicode"), capsules, joints, meshes)
 
 
+def default_planning_joints(joints: Sequence[UrdfJoint], gripper: Sequence[str] = ()) -> list[str]:
+    """The joints paci plans with when none are named.
+
+    Every movable joint, in file order, that neither mimics another nor is one of the
+    ``gripper`` finger joints.
+    """
+    return [
+        j.name for j in joints if j.kind != "fixed" and j.mimic is None and j.name not in gripper
+    ]
+
+
+def urdf_joints(urdf_path: Path, package_dirs: Sequence[Path] = ()) -> list[UrdfJoint]:
+    """Every joint of a URDF file (for ``paci new``: ask joint values by name).
+
+    Raises:
+        RobotModelError: the file cannot be read or paci cannot represent it (see
+            :func:`prepare_urdf`).
+    """
+    try:
+        text = urdf_path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise RobotModelError(f"cannot read URDF {urdf_path}: {exc.strerror}") from None
+    return prepare_urdf(text, urdf_path, package_dirs).joints
+
+
 def srdf_group(srdf_xml: str, group: str, source: str) -> list[str]:
     """Joint names of an SRDF ``<group>`` (nested groups expanded, chains not supported)."""
     try:

@@ -365,3 +365,12 @@ def test_the_drawn_outline_of_every_collision_shape_lies_on_the_shape(name):
             at = coal.Transform3s(np.eye(3), p)
             distance = coal.distance(shape, data.oMg[index], probe, at, request, result)
             assert distance < 1e-4  # on the surface (or inside: mesh vertices of a hull)
+
+
+def test_the_joints_of_a_urdf_file_can_be_listed_without_a_description():
+    from paci_cli.kin.urdf import default_planning_joints, urdf_joints
+
+    joints = urdf_joints(PANDA / "panda.urdf")
+    assert default_planning_joints(joints, ["panda_finger_joint1"]) == PANDA_ARM
+    mimic = next(j for j in joints if j.name == "panda_finger_joint2")
+    assert (mimic.mimic, mimic.multiplier, mimic.offset) == ("panda_finger_joint1", 1.0, 0.0)
