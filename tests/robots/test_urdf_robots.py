@@ -228,13 +228,26 @@ segments:
     ]
 
 
-@pytest.mark.parametrize("name", ["panda", "ur5"])
+BY_PATH = f"""  model:
+    urdf: {PANDA / "panda.urdf"}
+    srdf: {PANDA / "panda.srdf"}
+    tool_frame: panda_hand_tcp
+    acceleration_limits: [15, 7.5, 10, 12.5, 15, 20, 20]
+    gripper: {{max_width: 0.08, speed: 0.05, joints: [panda_finger_joint1]}}
+  home: [0, -45, 0, -135, 0, 90, 45]
+"""
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5", "panda-urdf-by-path"])
 def test_the_shipped_robot_task_validates_compiles_and_stops_for_a_blocking_forearm(name, tmp_path):
     from paci_cli.api import compile_task, read_plan, robot_for_plan
     from paci_cli.human.synth import Obstruction
     from tests.run.helpers import run_case, segment
 
     task = EXAMPLES / "robots" / f"{name}.yaml"
+    if name == "panda-urdf-by-path":  # the example-robot-data URDF named by path, no variables
+        text = (EXAMPLES / "robots" / "panda.yaml").read_text()
+        task = write(tmp_path, "by-path.yaml", text.replace("  model: panda\n", BY_PATH))
     problems, _ = check_task(load_task(task))
     assert problems == []
     out = tmp_path / "plan.json"
@@ -242,10 +255,10 @@ def test_the_shipped_robot_task_validates_compiles_and_stops_for_a_blocking_fore
     compile_task(task, tmp_path / "again.json")
     assert out.read_bytes() == (tmp_path / "again.json").read_bytes()  # same task, same plan
     plan = read_plan(out)
-    assert plan.robot.name == name
+    assert plan.robot.name == (str(PANDA / "panda.urdf") if name.endswith("by-path") else name)
     tools = [s.tool for s in plan.segments if s.tool is not None]
     assert [(t.width_before, t.width_after) for t in tools] == [
-        (0.08 if name == "panda" else 0.085, 0.028),
+        (0.085 if name == "ur5" else 0.08, 0.028),
         (0.028, 0.06),
     ]
     robot = robot_for_plan(plan, str(out))
