@@ -138,7 +138,13 @@ def print_plan_table(plan: Plan, console: Console | None = None) -> None:
             else f"{s.nominal_duration:.2f}"
         )
         end = s.trajectory.q[-1] if s.trajectory.q else []
-        joints = "(holds)" if s.kind == "tool" else joints_text(end) + _branch(ik, end)
+        joints = joints_text(end) + _branch(ik, end)
+        if s.kind == "tool":
+            joints = "(holds)"
+            before = s.tool.width_before if s.tool is not None else None
+            after = s.tool.width_after if s.tool is not None else None
+            if before is not None and after is not None:
+                joints += f" gripper {before * 1000:g} → {after * 1000:g} mm"
         table.add_row(
             str(s.index + 1),
             s.id,

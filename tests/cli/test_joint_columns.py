@@ -60,5 +60,6 @@ def test_plan_show_lists_end_joints_of_motions():
     console, out = _wide()
     print_plan_table(read_plan(example_plan_file()), console)
     rows = out.getvalue().splitlines()
-    assert "(holds)" in next(r for r in rows if " grip-A " in r)
+    assert "(holds) gripper 80 → 28 mm" in next(r for r in rows if " grip-A " in r)
+    assert "(holds) gripper 28 → 60 mm" in next(r for r in rows if " release-C " in r)
     assert "0.0 0.0 0.0 0.0 0.0 0.0 front/up/noflip" in next(r for r in rows if " home " in r)
