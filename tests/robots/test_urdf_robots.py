@@ -242,7 +242,7 @@ BY_PATH = f"""  model:
 def test_the_shipped_robot_task_validates_compiles_and_stops_for_a_blocking_forearm(name, tmp_path):
     from paci_cli.api import compile_task, read_plan, robot_for_plan
     from paci_cli.human.synth import Obstruction
-    from tests.run.helpers import run_case, segment
+    from tests.run.helpers import run_case, segment, segments
 
     task = EXAMPLES / "robots" / f"{name}.yaml"
     if name == "panda-urdf-by-path":  # the example-robot-data URDF named by path, no variables
@@ -265,10 +265,10 @@ def test_the_shipped_robot_task_validates_compiles_and_stops_for_a_blocking_fore
     blocked = Obstruction("transfer-A-B", at=0.5, start=0.3, duration=3.0)
     result, _ = run_case(plan, robot, tmp_path, blocked)
     transfer = segment(result, "transfer-A-B")
-    assert result.summary["status"] == "completed"
+    assert result.summary.status == "completed"
     assert transfer["stops"] >= 1
     assert transfer["duration"] > transfer["nominal_duration"] + 1.0
-    others = [s for s in result.summary["segments"] if s["id"] != "transfer-A-B"]
+    others = [s for s in segments(result) if s["id"] != "transfer-A-B"]
     assert all(s["stops"] == 0 for s in others)
 
 
