@@ -7,7 +7,7 @@ from typing import ClassVar, Literal
 from paci_cli.behaviors.base import BehaviorSpec, Cost
 
 
-class Spec(BehaviorSpec):
+class HumanContactBehavior(BehaviorSpec, title="behavior: human_contact"):
     """Allowed contact during a wait: the distance threshold is off until the confirmation."""
 
     kind: Literal["human_contact"]
@@ -16,3 +16,7 @@ class Spec(BehaviorSpec):
         "allowed_contact": Cost(base=0.0, dist=0.0, delay=0.0),
     }
     for_waits: ClassVar[bool] = True
+
+
+Spec = HumanContactBehavior
+"""The name the registry looks the model up by."""

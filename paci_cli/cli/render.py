@@ -7,7 +7,6 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from rich.console import Console, JustifyMethod
-from rich.markup import escape
 from rich.table import Table
 
 from paci_cli.spec.load import LoadedTask
@@ -22,8 +21,8 @@ if TYPE_CHECKING:
 def _console(console: Console | None) -> Console:
     if console is not None:
         return console
-    console = Console()
-    return console if console.is_terminal else Console(width=120)
+    console = Console(markup=False)  # "[m]" in a header or a name is text, not a style
+    return console if console.is_terminal else Console(width=120, markup=False)
 
 
 def _target_text(target: object) -> str:
@@ -72,7 +71,7 @@ def print_segment_table(
         columns.append(f"end joints [{'deg' if degrees else 'rad'}]")
     for column in columns:
         justify: JustifyMethod = "right" if column in ("#", "t [m]", "R [m]") else "left"
-        table.add_column(escape(column), justify=justify)
+        table.add_column(column, justify=justify)
     d = task.defaults
     for i, segment in enumerate(task.segments, start=1):
         plan = segment.plan
@@ -124,7 +123,7 @@ def print_plan_table(plan: Plan, console: Console | None = None) -> None:
     )
     for column in columns:
         numeric = column in ("#", "planning [ms]", "duration [s]")
-        table.add_column(escape(column), justify="right" if numeric else "left")
+        table.add_column(column, justify="right" if numeric else "left")
     ik = str(plan.robot.description.get("analytic_ik"))
     for s in plan.segments:
         st = s.stats

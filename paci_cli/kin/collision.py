@@ -317,30 +317,10 @@ def _hull_triangles(points: FloatArray) -> npt.NDArray[np.int64]:
         return np.zeros((0, 3), dtype=np.int64)
 
 
-class ShapeOutlines:
-    """Each robot collision shape as the convex hull of a few points (for drawing).
-
-    Attributes:
-        shapes: (name, parent joint, placement in it, points [m], hull triangles) per shape.
-    """
-
-    def __init__(self, robot: RobotModel) -> None:
-        self.robot = robot
-        self.data = robot.model.createData()
-        self.shapes = []
-        for obj in robot.collision_model.geometryObjects:
-            points = _outline_points(obj.geometry)
-            triangles = _hull_triangles(points)
-            if len(triangles):
-                self.shapes.append(
-                    (obj.name, obj.parentJoint, obj.placement.copy(), points, triangles)
-                )
-
-    def at(self, q: FloatArray) -> list[tuple[str, FloatArray, npt.NDArray[np.int64]]]:
-        """(name, points in the base frame [m], triangles) per shape at ``q`` [rad]."""
-        pin.forwardKinematics(self.robot.model, self.data, q)
-        out = []
-        for name, joint, placement, points, triangles in self.shapes:
-            pose = self.data.oMi[joint] * placement
-            out.append((name, points @ pose.rotation.T + pose.translation, triangles))
-        return out
+def outline_mesh(
+    geometry: coal.CollisionGeometry,
+) -> tuple[FloatArray, npt.NDArray[np.int64]] | None:
+    """A shape as (points [m] in its frame, hull triangles), or ``None`` if it has no volume."""
+    points = _outline_points(geometry)
+    triangles = _hull_triangles(points)
+    return (points, triangles) if len(triangles) else None

@@ -32,7 +32,7 @@ segments:
 
 def _wide() -> tuple[Console, io.StringIO]:
     out = io.StringIO()
-    return Console(file=out, width=250), out
+    return Console(file=out, width=250, markup=False), out
 
 
 def _table(path) -> str:
