@@ -38,9 +38,12 @@ SESSION = [
     ("approach: goal: as", "location"),
     ("approach: goal: location", "P"),
     ("approach: goal: offset", "0 0 0.1"),
-    ("approach: planner", "RRTConnect"),
+    ("approach: start: as", "previous"),
     ("approach: velocity scale", "1"),
     ("approach: acceleration scale", "0.8"),
+    ("approach: planner", "default"),
+    ("approach: planning budget", ""),
+    ("approach: planning time", ""),
     ("approach: behaviour", "limited_time_stop"),
     ("approach: cost overrides", ""),
     ("segment id", "grip"),
@@ -63,7 +66,7 @@ def spawn(args: str, cwd: Path) -> pexpect.spawn:
         cwd=str(cwd),
         env=env,
         encoding="utf-8",
-        timeout=120,
+        timeout=60,
         dimensions=(40, 200),
     )
 
@@ -194,7 +197,7 @@ def test_quit_saves_nothing(tmp_path: Path) -> None:
 
 
 def test_a_derived_task_cannot_reorder_the_original() -> None:
-    from paci_cli.authoring.wizard import derived
+    from paci_cli.authoring.files import derived
 
     original = yaml.safe_load(GOLDEN.read_text())
     edited = {**original, "segments": list(reversed(original["segments"]))}
@@ -209,3 +212,19 @@ def test_segments_prints_the_resolved_table_as_json() -> None:
     assert rows[0]["id"] == "approach-A"
     assert rows[0]["plan"]["goal"]["location"] == "D"
     assert rows[1]["behavior"]["kind"] == "robot_trajectory_restrictive"  # inherited from A
+
+
+@pytest.mark.slow
+def test_a_bad_answer_at_the_terminal_is_refused_and_asked_again(tmp_path: Path) -> None:
+    child = spawn("new task.yaml", tmp_path)
+    for prompt, text in SESSION:
+        if prompt == "approach: acceleration scale":
+            type_answer(child, prompt, "fast")
+            child.expect_exact("a number in (0, 1]")
+            child.send("\x15" + text + "\r")
+            continue
+        type_answer(child, prompt, text)
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    assert (tmp_path / "task.yaml").read_text() == GOLDEN.read_text()
