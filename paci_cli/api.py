@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from paci_cli.plan.model import Plan
     from paci_cli.run.directory import RunDirectory
     from paci_cli.run.summary import RunSummary
+    from paci_cli.spec.validation import Resolution
     from paci_cli.sweep.executors import Executor
     from paci_cli.sweep.study import SweepOptions, SweepResult
 
@@ -35,6 +36,8 @@ class ValidationReport:
     file: str
     diagnostics: list[Diagnostic] = field(default_factory=list)
     loaded: LoadedTask | None = None
+    resolution: Resolution | None = None
+    """The robot and the configurations the kinematic checks chose (for ``--table``)."""
 
     @property
     def ok(self) -> bool:
@@ -65,7 +68,7 @@ def validate_task_file(
         report.diagnostics = sort_diagnostics(exc.diagnostics)
         return report
     report.loaded = loaded
-    report.diagnostics = check_task(loaded, kinematics)[0]
+    report.diagnostics, report.resolution = check_task(loaded, kinematics)
     return report
 
 

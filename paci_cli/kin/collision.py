@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import coal
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from paci_cli.kin.robot import FloatArray, RobotModel
@@ -70,15 +71,21 @@ class CollisionWorld:
     """
 
     def __init__(
-        self, robot: RobotModel, obstacles: Sequence[ObstacleShape], margin: float = 0.0
+        self,
+        robot: RobotModel,
+        obstacles: Sequence[ObstacleShape],
+        margin: float = 0.0,
+        gripper_width: float | None = None,
     ) -> None:
         """Build the world.
 
         With ``margin`` [m], robot shapes closer than it to an obstacle count as colliding
-        (self-collision stays exact).
+        (self-collision stays exact). ``gripper_width`` [m] places the fingers (default: the
+        gripper's full opening, as the robot model holds them).
         """
         self.robot = robot
         self.margin = margin
+        self.gripper_width: float | None = None
         self.obstacles = list(obstacles)
         self.model = robot.model
         self.data = robot.model.createData()
@@ -108,9 +115,18 @@ class CollisionWorld:
             for k in range(len(robot.self_pairs), len(requests)):
                 requests[k].security_margin = margin
 
+        if gripper_width is not None:
+            self.set_gripper_width(gripper_width)
+
     def with_margin(self, margin: float) -> CollisionWorld:
-        """The same robot and obstacles, with another security margin [m]."""
-        return CollisionWorld(self.robot, self.obstacles, margin)
+        """The same robot, obstacles and gripper width, with another security margin [m]."""
+        return CollisionWorld(self.robot, self.obstacles, margin, self.gripper_width)
+
+    def set_gripper_width(self, width: float) -> None:
+        """Move the fingers to opening ``width`` [m] (robots whose URDF models them)."""
+        for index, placement in self.robot.finger_placements(width):
+            self.geometry.geometryObjects[index].placement = placement
+        self.gripper_width = width
 
     def in_collision(self, q: FloatArray) -> bool:
         """True when configuration ``q`` [rad] collides (stops at the first contact)."""
@@ -263,3 +279,48 @@ def inflated_obstacles(capsules: CapsuleSet, inflation: float) -> list[ObstacleS
             )
         )
     return shapes
+
+
+def _outline_points(geometry: coal.CollisionGeometry, budget: int = 24) -> FloatArray:
+    """At most ``budget`` points whose convex hull approximates a shape, in its frame [m]."""
+    ring = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
+    circle = np.stack([np.cos(ring), np.sin(ring), np.zeros_like(ring)], axis=1)
+    if isinstance(geometry, coal.Box):
+        hx, hy, hz = (float(v) for v in geometry.halfSide)
+        corners = np.array(np.meshgrid([-hx, hx], [-hy, hy], [-hz, hz])).reshape(3, -1).T
+        return np.asarray(corners, dtype=float)
+    if isinstance(geometry, coal.Sphere):
+        r = float(geometry.radius)
+        return np.vstack([circle * r, [[0, 0, r], [0, 0, -r]]])
+    if isinstance(geometry, coal.Capsule | coal.Cylinder):
+        r, h = float(geometry.radius), float(geometry.halfLength)
+        rings = [circle * r + [0, 0, h], circle * r - [0, 0, h]]
+        poles = [[0, 0, h + r], [0, 0, -h - r]] if isinstance(geometry, coal.Capsule) else []
+        return np.vstack([*rings, *([np.array(poles)] if poles else [])])
+    if isinstance(geometry, coal.Convex):
+        points = np.asarray(geometry.points(), dtype=float)
+    elif isinstance(geometry, coal.BVHModelBase):
+        points = np.array([geometry.getVertex(k) for k in range(geometry.num_vertices)])
+    else:
+        return np.zeros((0, 3))
+    stride = max(1, len(points) // budget)
+    return points[::stride]
+
+
+def _hull_triangles(points: FloatArray) -> npt.NDArray[np.int64]:
+    """Triangles (vertex indices) of the convex hull of ``points``; none when it is flat."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        return np.asarray(ConvexHull(points).simplices, dtype=np.int64)
+    except (QhullError, ValueError):
+        return np.zeros((0, 3), dtype=np.int64)
+
+
+def outline_mesh(
+    geometry: coal.CollisionGeometry,
+) -> tuple[FloatArray, npt.NDArray[np.int64]] | None:
+    """A shape as (points [m] in its frame, hull triangles), or ``None`` if it has no volume."""
+    points = _outline_points(geometry)
+    triangles = _hull_triangles(points)
+    return (points, triangles) if len(triangles) else None

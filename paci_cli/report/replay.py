@@ -43,7 +43,7 @@ def _sensed(path: Path) -> list[tuple[float, dict[str, tuple[list[float], float]
 
 
 class RobotMesh:
-    """The robot's collision capsules and boxes as one mesh, posed at any configuration.
+    """The robot's collision shapes as one mesh, posed at any configuration.
 
     ``moving`` selects the shapes on a moving joint (the frames' mesh) or the ones fixed to
     the base (drawn once).
@@ -68,6 +68,15 @@ class RobotMesh:
             elif hasattr(g, "halfSide"):
                 self.shapes.append((index, "box", np.array(g.halfSide)))
                 parts.append((np.zeros((meshes.BOX_VERTICES, 3)), meshes.BOX_FACES))
+            else:  # meshes (convex hulls of URDF meshes), spheres: the hull of a few points
+                from paci_cli.kin.collision import outline_mesh
+
+                hull = outline_mesh(g)
+                if hull is not None:
+                    points, triangles = hull
+                    self.shapes.append((index, "hull", points))
+                    faces = meshes.Faces(*(triangles.T.astype(np.int32)))
+                    parts.append((np.zeros_like(points), faces))
         self.faces = meshes.merge(parts)[1]
 
     def vertices(self, q: FloatArray) -> FloatArray:
@@ -84,6 +93,8 @@ class RobotMesh:
             r, t = placement.rotation, placement.translation
             if kind == "capsule":
                 out.append(meshes.posed_capsule(r, t, float(dims[0]), float(dims[1])))
+            elif kind == "hull":
+                out.append(dims @ r.T + t)
             else:
                 out.append(meshes.box(r, t, dims))
         return np.vstack(out) if out else np.zeros((0, 3))
