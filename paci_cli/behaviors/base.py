@@ -97,15 +97,13 @@ class BehaviorSpec(StrictModel):
                 )
         return costs
 
-    def distances(
-        self, reaction: float, inflation: float, emergency: float, alert: float
-    ) -> SafetyDistances:
-        """This behaviour's distances, falling back to the given defaults [m]."""
+    def distances(self, defaults: SafetyDistances) -> SafetyDistances:
+        """This behaviour's distances, falling back to the task's defaults [m]."""
         return SafetyDistances(
-            self.reaction_distance if self.reaction_distance is not None else reaction,
-            self.inflation_radius if self.inflation_radius is not None else inflation,
-            self.emergency_distance if self.emergency_distance is not None else emergency,
-            self.alert_distance if self.alert_distance is not None else alert,
+            self.reaction_distance if self.reaction_distance is not None else defaults.reaction,
+            self.inflation_radius if self.inflation_radius is not None else defaults.inflation,
+            self.emergency_distance if self.emergency_distance is not None else defaults.emergency,
+            self.alert_distance if self.alert_distance is not None else defaults.alert,
         )
 
     def cost_table(self) -> dict[str, Cost]:

@@ -82,10 +82,8 @@ def print_segment_table(
             what = _target_text(refs[0].target)
         else:
             what = f"{len(refs)} waypoints → {_target_text(refs[-1].target)}"
-        dist = segment.behavior.distances(
-            d.reaction_distance, d.inflation_radius, d.emergency_distance, d.alert_distance
-        )
-        contact = segment.behavior.kind == "human_contact"
+        dist = segment.behavior.distances(d.distances)
+        contact = type(segment.behavior).for_waits
         row = [
             str(i),
             segment.id,

@@ -81,14 +81,8 @@ def plan_with_volumes(spec: object, job: SegmentJob) -> PlannedSegment:
     goal = job.targets[0]
     results: list[tuple[CandidateRef, PlannedSegment | None]] = []
     stop_time = float(np.max(job.velocity_limits / job.acceleration_limits))
-    d = job.loaded.task.defaults
-    reaction = (
-        job.loaded.task.segments[job.index]
-        .behavior.distances(
-            d.reaction_distance, d.inflation_radius, d.emergency_distance, d.alert_distance
-        )
-        .reaction
-    )
+    task = job.loaded.task
+    reaction = task.segments[job.index].behavior.distances(task.defaults.distances).reaction
     for level in levels:
         world = (
             base_world

@@ -66,9 +66,7 @@ def _segment_seed(seed: int, index: int, salt: int = 0) -> int:
 
 def _behavior_ref(spec: BehaviorSpec, loaded: LoadedTask) -> BehaviorRef:
     d = loaded.task.defaults
-    distances = spec.distances(
-        d.reaction_distance, d.inflation_radius, d.emergency_distance, d.alert_distance
-    )
+    distances = spec.distances(d.distances)
     return BehaviorRef(
         kind=spec.kind,
         controllers=list(spec.controllers),

@@ -134,8 +134,11 @@ def separation(run: RunData, out: Path) -> Path:
     ax.plot(t, distance, linewidth=1, label="separation")
     levels = [0.0]
     first = True
+    from paci_cli.behaviors import BEHAVIORS
+
     for s in run.summary["segments"]:
-        if s.get("behavior") == "human_contact":
+        kind = s.get("behavior")
+        if kind in BEHAVIORS and BEHAVIORS.get(kind).for_waits:
             continue
         label_t, label_r = ("t", "R") if first else (None, None)
         levels += [s["reaction_distance"], s["inflation_radius"]]

@@ -138,12 +138,7 @@ def check_distances(loaded: LoadedTask) -> list[Diagnostic]:
         behavior = segment.behavior
         if type(behavior).for_waits:
             continue
-        d = behavior.distances(
-            defaults.reaction_distance,
-            defaults.inflation_radius,
-            defaults.emergency_distance,
-            defaults.alert_distance,
-        )
+        d = behavior.distances(defaults.distances)
 
         def where(*fields: str, seg: int = i) -> tuple[str | int, ...]:
             """The first of ``fields`` the segment overrides, else the first set in defaults."""

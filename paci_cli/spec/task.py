@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 from pydantic import Field, field_validator
 
 from paci_cli.behaviors import BEHAVIORS
-from paci_cli.behaviors.base import BehaviorSpec
+from paci_cli.behaviors.base import BehaviorSpec, SafetyDistances
 from paci_cli.spec.common import (
     FiniteFloat,
     Identifier,
@@ -125,6 +125,16 @@ class Defaults(StrictModel):
     @classmethod
     def _connection_shorthand(cls, value: Any) -> Any:
         return {"kind": value} if isinstance(value, str) else value
+
+    @property
+    def distances(self) -> SafetyDistances:
+        """The default safety distances as the one type the rest of paci uses [m]."""
+        return SafetyDistances(
+            self.reaction_distance,
+            self.inflation_radius,
+            self.emergency_distance,
+            self.alert_distance,
+        )
 
 
 class Segment(StrictModel):
