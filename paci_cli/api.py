@@ -5,7 +5,6 @@ Functions here never print and never exit; they return results or raise :class:`
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,8 +14,14 @@ from paci_cli.errors import Diagnostic, TaskFileError, sort_diagnostics
 from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
+    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.human.synth import Obstruction
+    from paci_cli.kin.robot import RobotModel
+    from paci_cli.kinds import KindInfo
     from paci_cli.plan.model import Plan
     from paci_cli.run.directory import RunDirectory
+    from paci_cli.run.loop import RunOptions, RunResult
+    from paci_cli.run.segment import SegmentRun
     from paci_cli.run.summary import RunSummary
     from paci_cli.spec.validation import Resolution
     from paci_cli.sweep.executors import Executor
@@ -73,93 +78,31 @@ def validate_task_file(
 
 
 def task_schema() -> dict[str, Any]:
-    """The JSON Schema of the task file."""
-    from paci_cli.spec.task import Task
+    """The JSON Schema of the task file (see :mod:`paci_cli.schemas`)."""
+    from paci_cli.schemas import task_schema as _task_schema
 
-    schema = Task.model_json_schema()
-    return {
-        "$schema": "https://json-schema.org/draft/2020-12/schema",
-        **schema,
-        "title": "paci task file",
-        "description": "A paci task: robot, scene, defaults and segments (docs/task-file.md).",
-    }
+    return _task_schema()
 
 
 def file_schemas() -> dict[str, dict[str, Any]]:
     """The JSON Schema of every file paci reads or writes, by file name."""
-    from pydantic import TypeAdapter
+    from paci_cli.schemas import file_schemas as _file_schemas
 
-    from paci_cli.human.occupancy import VolumeFile
-    from paci_cli.plan.model import Plan
-    from paci_cli.run.summary import RunSummary
-
-    draft = "https://json-schema.org/draft/2020-12/schema"
-    return {
-        "task.schema.json": task_schema(),
-        "volumes.schema.json": {
-            "$schema": draft,
-            **TypeAdapter(VolumeFile).json_schema(),
-            "title": "paci occupancy volumes",
-        },
-        "plan.schema.json": {
-            "$schema": draft,
-            **Plan.model_json_schema(),
-            "title": "paci compiled plan",
-            "description": "What paci compile writes (docs/plan-format.md).",
-        },
-        "run-summary.schema.json": {
-            "$schema": draft,
-            **RunSummary.model_json_schema(by_alias=True),
-            "title": "paci run summary",
-            "description": "summary.json of a run directory (docs/online.md).",
-        },
-    }
+    return _file_schemas()
 
 
 def write_schemas(folder: Path) -> list[Path]:
     """Write the JSON Schemas of paci's files (task, volumes, plan, run summary) into ``folder``."""
-    from paci_cli.io import atomic_write_text
+    from paci_cli.schemas import write_schemas as _write
 
-    folder.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, schema in file_schemas().items():
-        target = folder / name
-        atomic_write_text(target, json.dumps(schema, indent=2, sort_keys=True) + "\n")
-        written.append(target)
-    return written
-
-
-@dataclass(frozen=True)
-class KindInfo:
-    """One registered kind, for ``paci kinds``."""
-
-    family: str
-    kind: str
-    doc: str
+    return _write(folder)
 
 
 def list_kinds() -> list[KindInfo]:
     """Every registered technique, behaviour, controller, robot model and robot backend."""
-    from paci_cli.backends import BACKENDS, backend_options, discover
-    from paci_cli.behaviors import BEHAVIORS
-    from paci_cli.controllers import CONTROLLERS
-    from paci_cli.robots import BUILTIN_ROBOTS
-    from paci_cli.techniques import TECHNIQUES
+    from paci_cli.kinds import list_kinds as _list
 
-    out: list[KindInfo] = []
-    for family, registry in (
-        ("technique", TECHNIQUES),
-        ("behavior", BEHAVIORS),
-        ("controller", CONTROLLERS),
-        ("robot", BUILTIN_ROBOTS),
-    ):
-        out += [KindInfo(family, e.kind, e.doc) for e in registry]
-    discover()
-    for entry in BACKENDS:
-        options = backend_options(entry.kind)
-        listed = "; options: " + ", ".join(options) if options else ""
-        out.append(KindInfo("backend", entry.kind, entry.doc.rstrip(".") + listed))
-    return out
+    return _list()
 
 
 def compile_task(
@@ -201,7 +144,7 @@ def read_plan(path: Path, display: str | None = None) -> Plan:
     return _read(path, display)
 
 
-def robot_for_plan(plan: Plan, display: str) -> Any:
+def robot_for_plan(plan: Plan, display: str) -> RobotModel:
     """Load the robot a plan was compiled for; refuse it if the model changed since."""
     from paci_cli.plan.robot import robot_for_plan as _robot
 
@@ -212,12 +155,12 @@ def run_plan_files(
     plan_path: Path,
     trace_path: Path | None,
     out: Path | None,
-    options: Any = None,
-    sensor_options: Any = None,
-    on_cycle: Any = None,
+    options: RunOptions | None = None,
+    sensor_options: SensorOptions | None = None,
+    on_cycle: Callable[[float, SegmentRun, float], None] | None = None,
     backend: str = "sim",
     backend_options: dict[str, str] | None = None,
-) -> Any:
+) -> RunResult:
     """Run a plan file against a trace file; write the run directory ``out`` when given.
 
     Without a trace (``trace_path`` ``None``) the cell is empty: no person is sensed.
@@ -307,7 +250,9 @@ def read_run(folder: Path) -> RunDirectory:
     return read_run_directory(folder)
 
 
-def synthesize_trace(plan_path: Path, out: Path, obstruction: Any = None, **settings: Any) -> int:
+def synthesize_trace(
+    plan_path: Path, out: Path, obstruction: Obstruction | None = None, **settings: Any
+) -> int:
     """Write a synthetic trace for a plan (see :mod:`paci_cli.human.synth`); return its rows."""
     from paci_cli.human.synth import synthesize
     from paci_cli.human.trace import write_trace
@@ -350,33 +295,13 @@ def make_report(
     Returns:
         The files written.
     """
-    from paci_cli.report import figures
-    from paci_cli.report.page import index_html
+    from paci_cli.report.build import build_report
 
-    data = [figures.read_run(r) for r in runs]
-    names = [d.name for d in data]
-    if len(set(names)) != len(names):  # runs of the same folder name in different places
-        for k, d in enumerate(data):
-            d.name = f"{k + 1}-{d.name}"
-    if segment is not None:
-        figures.check_segment(data, segment)  # before anything is written
-    out.mkdir(parents=True, exist_ok=True)
-    images = [figures.cumulative_time(data, out / "cumulative_time.png")]
-    chosen = segment or figures.busiest_segment(data)
-    for d in data:
-        if chosen:
-            images.append(figures.controller_costs(d, chosen, out / f"costs_{d.name}.png"))
-        images.append(figures.separation(d, out / f"separation_{d.name}.png"))
-    replays: list[Path] = []
+    plan = robot = None
     if plan_path is not None:
-        from paci_cli.report.replay import replay_html
-
         plan = read_plan(plan_path, str(plan_path))
         robot = robot_for_plan(plan, str(plan_path))
-        for d in data:
-            replays.append(replay_html(d, plan, robot, out / f"replay_{d.name}.html"))
-    page = index_html(data, images, replays, out / "index.html", chosen)
-    return [*images, *replays, page]
+    return build_report(runs, out, segment, plan, robot)
 
 
 def send_to_edo(
