@@ -19,10 +19,10 @@ if TYPE_CHECKING:
     from paci_cli.kin.robot import RobotModel
     from paci_cli.kinds import KindInfo
     from paci_cli.plan.model import Plan
-    from paci_cli.run.directory import RunDirectory
+    from paci_cli.results.directory import RunDirectory
+    from paci_cli.results.summary import RunSummary
     from paci_cli.run.loop import RunOptions, RunResult
     from paci_cli.run.segment import SegmentRun
-    from paci_cli.run.summary import RunSummary
     from paci_cli.spec.validation import Resolution
     from paci_cli.sweep.executors import Executor
     from paci_cli.sweep.study import SweepOptions, SweepResult
@@ -230,8 +230,8 @@ def run_plan_files(
 
 
 def read_run_summary(folder: Path) -> RunSummary:
-    """The summary of a run directory, checked (see :mod:`paci_cli.run.directory`)."""
-    from paci_cli.run.directory import read_summary
+    """The summary of a run directory, checked (see :mod:`paci_cli.results.directory`)."""
+    from paci_cli.results.directory import read_summary
 
     if not folder.is_dir():
         from paci_cli.errors import UserError
@@ -245,7 +245,7 @@ def read_run_summary(folder: Path) -> RunSummary:
 
 def read_run(folder: Path) -> RunDirectory:
     """A run directory read back and checked: summary, events, telemetry."""
-    from paci_cli.run.directory import read_run_directory
+    from paci_cli.results.directory import read_run_directory
 
     return read_run_directory(folder)
 
@@ -347,8 +347,8 @@ def send_to_edo(
     """
     from paci_cli.edo.client import EdoOptions
     from paci_cli.edo.protocol import EdoError
+    from paci_cli.edo.steps import Sampling, check, from_plan, from_run, select
     from paci_cli.edo.stream import SendOptions, stream
-    from paci_cli.send.stream import Sampling, check, from_plan, from_run, select
 
     settings = SendOptions(host, port, speed, record, dry_run, heartbeat, options or EdoOptions())
     if source.is_dir():

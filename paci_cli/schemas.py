@@ -30,7 +30,7 @@ def file_schemas() -> dict[str, dict[str, Any]]:
 
     from paci_cli.human.occupancy import VolumeFile
     from paci_cli.plan.model import Plan
-    from paci_cli.run.summary import RunSummary
+    from paci_cli.results.summary import RunSummary
 
     draft = "https://json-schema.org/draft/2020-12/schema"
     return {

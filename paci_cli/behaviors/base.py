@@ -13,6 +13,7 @@ from typing import ClassVar, NamedTuple
 from pydantic import Field, field_validator
 from pydantic_core import PydanticCustomError
 
+from paci_cli.formats.distances import SafetyDistances
 from paci_cli.registry import did_you_mean
 from paci_cli.spec.common import NonNegativeFloat, PlanningBudget, PositiveFloat, StrictModel
 
@@ -23,20 +24,6 @@ class Cost(NamedTuple):
     base: float
     dist: float
     delay: float
-
-
-class SafetyDistances(NamedTuple):
-    """Resolved distances of a segment [m]: reaction t, inflation R, emergency, alert."""
-
-    reaction: float
-    inflation: float
-    emergency: float
-    alert: float
-
-    @property
-    def clearance(self) -> float:
-        """D = t - R [m] (paper Fig. 10); must be > 0."""
-        return self.reaction - self.inflation
 
 
 class CostOverride(StrictModel):

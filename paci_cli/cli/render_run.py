@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 from rich.console import Console
 from rich.table import Table
 
-from paci_cli.run.summary import RunSummary
+from paci_cli.results.summary import RunSummary
 
 if TYPE_CHECKING:
     from paci_cli.run.segment import SegmentRun

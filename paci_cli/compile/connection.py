@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from paci_cli.compile.job import PlannedSegment, SegmentJob
-from paci_cli.compile.motion import finish, free_path
+from paci_cli.techniques.contract import PlannedSegment, SegmentJob
+from paci_cli.techniques.services import finish, free_path
 
 
 def plan_connection(job: SegmentJob) -> PlannedSegment:

@@ -11,8 +11,6 @@ import numpy as np
 
 from paci_cli import __version__
 from paci_cli.behaviors.base import BehaviorSpec
-from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
-from paci_cli.compile.motion import trajectory_ref
 from paci_cli.errors import Diagnostic, PlanningError, TaskFileError, sort_diagnostics
 from paci_cli.kin.collision import CollisionWorld
 from paci_cli.kin.retime import RetimeOptions
@@ -36,6 +34,8 @@ from paci_cli.spec.load import LoadedTask
 from paci_cli.spec.task import Segment
 from paci_cli.spec.validation import check_task
 from paci_cli.techniques._motion import MotionSpec, PlannedMotionSpec
+from paci_cli.techniques.contract import PlannedSegment, SegmentFailed, SegmentJob
+from paci_cli.techniques.services import trajectory_ref
 
 ProgressCallback = Callable[[int, int, str], None]
 """Called after each segment with (segments done, segments in the task, id of the last one)."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple, Protocol
 
 if TYPE_CHECKING:
-    from paci_cli.behaviors.base import SafetyDistances
+    from paci_cli.formats.distances import SafetyDistances
     from paci_cli.run.detours import Attempt, Problem
     from paci_cli.run.replanning import OnlinePlanning
 

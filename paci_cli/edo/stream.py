@@ -19,8 +19,8 @@ from paci_cli.edo import protocol as p
 from paci_cli.edo.client import EdoClient, EdoOptions
 from paci_cli.edo.heartbeat import Heartbeat
 from paci_cli.edo.init import initialise
+from paci_cli.edo.steps import Step
 from paci_cli.edo.transport import DryRunTransport, Recorder, RoslibpyTransport, Transport
-from paci_cli.send.stream import Step
 
 ACCELERATION_TIME = 0.5
 """Time the e.DO takes to reach full speed ($MTR_ACC_TIME) [s]; added to expected times."""
@@ -151,7 +151,7 @@ def stream(
     """Send checked ``steps``; return how many were sent and completed.
 
     Args:
-        steps: from :mod:`paci_cli.send.stream` (already checked against the limits).
+        steps: from :mod:`paci_cli.edo.steps` (already checked against the limits).
         velocity_limits: joint speed limits [rad/s] (the plan's).
         options: connection and speed.
         confirm: called at each wait with its message; returns when the operator confirmed.

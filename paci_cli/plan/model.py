@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from paci_cli.behaviors.base import SafetyDistances
+from paci_cli.formats.distances import SafetyDistances
 
 PLAN_FORMAT = "paci-plan"
 PLAN_VERSION = 1

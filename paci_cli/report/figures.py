@@ -26,12 +26,12 @@ class RunData:
 
 
 def read_run(path: Path) -> RunData:
-    """Read a run directory (checked by :func:`paci_cli.run.directory.read_run_directory`).
+    """Read a run directory (checked by :func:`paci_cli.results.directory.read_run_directory`).
 
     Raises:
         UserError: a file is missing, unreadable or inconsistent.
     """
-    from paci_cli.run.directory import read_run_directory
+    from paci_cli.results.directory import read_run_directory
 
     run = read_run_directory(path)
     return RunData(

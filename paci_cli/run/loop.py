@@ -26,6 +26,7 @@ from paci_cli.human.trace import HumanTrace
 from paci_cli.kin.collision import CollisionWorld, DistanceQuery, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.plan.model import Plan
+from paci_cli.results.summary import PlanningSummary, PlanRef, RunSummary, SegmentSummary, Status
 from paci_cli.run.alarm import Alarm
 from paci_cli.run.context import RunContext
 from paci_cli.run.follower import Command
@@ -35,7 +36,6 @@ from paci_cli.run.overrides import check_overrides, override_behavior
 from paci_cli.run.recorder import RunRecorder
 from paci_cli.run.replanning import OnlinePlanning, PlanningGuardExceeded, warm_up
 from paci_cli.run.segment import SegmentRun
-from paci_cli.run.summary import PlanningSummary, PlanRef, RunSummary, SegmentSummary, Status
 
 PAYLOAD_RADIUS = 0.026
 """Radius of the sphere that stands for a carried block [m] (a 30 mm cube's half-diagonal)."""

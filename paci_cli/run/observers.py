@@ -10,9 +10,9 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Protocol
 
 from paci_cli.human.sensor import SensorReading
+from paci_cli.results.summary import RunSummary
 from paci_cli.run.follower import Command
 from paci_cli.run.recorder import RunRecorder
-from paci_cli.run.summary import RunSummary
 
 if TYPE_CHECKING:
     from paci_cli.run.segment import SegmentRun

@@ -10,11 +10,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.controllers import CONTROLLERS
 from paci_cli.controllers.base import Controller, Situation
+from paci_cli.formats.distances import SafetyDistances
 from paci_cli.kin.planning import path_length
 from paci_cli.plan.model import BehaviorRef, SegmentRef
+from paci_cli.results.summary import SegmentSummary, Switch
 from paci_cli.run.detours import Attempt, Problem
 from paci_cli.run.follower import Command, Follower, Reference
 from paci_cli.run.replanning import (
@@ -25,7 +26,6 @@ from paci_cli.run.replanning import (
     first_clear_index,
     plan_around,
 )
-from paci_cli.run.summary import SegmentSummary, Switch
 
 if TYPE_CHECKING:
     from paci_cli.run.context import RunContext

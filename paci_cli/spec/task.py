@@ -7,7 +7,8 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 from pydantic import Field, field_validator
 
 from paci_cli.behaviors import BEHAVIORS
-from paci_cli.behaviors.base import BehaviorSpec, SafetyDistances
+from paci_cli.behaviors.base import BehaviorSpec
+from paci_cli.formats.distances import SafetyDistances
 from paci_cli.spec.common import (
     FiniteFloat,
     Identifier,

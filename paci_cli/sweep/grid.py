@@ -17,8 +17,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.errors import Diagnostic, UserError
+from paci_cli.formats.distances import SafetyDistances
 
 DISTANCE_NAMES = ("d", "R", "t", "emergency_distance", "alert_distance")
 COST_TERMS = ("base", "dist", "delay")

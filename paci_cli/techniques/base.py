@@ -8,7 +8,7 @@ from paci_cli.spec.common import StrictModel
 from paci_cli.spec.targets import AnyTarget
 
 if TYPE_CHECKING:
-    from paci_cli.compile.job import PlannedSegment, SegmentJob
+    from paci_cli.techniques.contract import PlannedSegment, SegmentJob
 
 
 class TargetRef(NamedTuple):

@@ -11,7 +11,7 @@ from paci_cli.techniques._motion import PlannedMotionSpec
 from paci_cli.techniques.base import TargetRef
 
 if TYPE_CHECKING:
-    from paci_cli.compile.job import PlannedSegment, SegmentJob
+    from paci_cli.techniques.contract import PlannedSegment, SegmentJob
 
 
 class HumanOccupancyVolumesPlan(PlannedMotionSpec, title="plan: human_occupancy_volumes"):
@@ -32,7 +32,7 @@ class HumanOccupancyVolumesPlan(PlannedMotionSpec, title="plan: human_occupancy_
 
     def plan(self, job: SegmentJob) -> PlannedSegment:
         """One candidate per threshold; the one of least expected time T + π D wins."""
-        from paci_cli.compile.hov import plan_with_volumes
+        from paci_cli.techniques.occupancy_candidates import plan_with_volumes
 
         return plan_with_volumes(self, job)
 

@@ -11,7 +11,7 @@ from paci_cli.techniques._motion import MotionSpec
 from paci_cli.techniques.base import TargetRef
 
 if TYPE_CHECKING:
-    from paci_cli.compile.job import PlannedSegment, SegmentJob
+    from paci_cli.techniques.contract import PlannedSegment, SegmentJob
 
 
 class RelevantTrajectoryPlan(MotionSpec, title="plan: relevant_trajectory"):
@@ -30,9 +30,9 @@ class RelevantTrajectoryPlan(MotionSpec, title="plan: relevant_trajectory"):
         """Each leg a straight tool line or a straight joint motion; then one retiming."""
         import numpy as np
 
-        from paci_cli.compile.job import SegmentFailed
-        from paci_cli.compile.motion import finish, line_path
         from paci_cli.kin.planning import motion_free
+        from paci_cli.techniques.contract import SegmentFailed
+        from paci_cli.techniques.services import finish, line_path
 
         current = job.start
         pieces = [current[None, :]]

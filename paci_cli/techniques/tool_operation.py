@@ -10,7 +10,7 @@ from pydantic_core import PydanticCustomError
 from paci_cli.techniques.base import TechniqueSpec
 
 if TYPE_CHECKING:
-    from paci_cli.compile.job import PlannedSegment, SegmentJob
+    from paci_cli.techniques.contract import PlannedSegment, SegmentJob
 
 
 class ToolOperationPlan(TechniqueSpec, title="plan: tool_operation"):
@@ -46,9 +46,9 @@ class ToolOperationPlan(TechniqueSpec, title="plan: tool_operation"):
 
     def plan(self, job: SegmentJob) -> PlannedSegment:
         """The arm holds still; open/close lasts |width change| / finger speed."""
-        from paci_cli.compile.job import PlannedSegment, SegmentFailed
         from paci_cli.kin.retime import hold
         from paci_cli.plan.model import ToolRef
+        from paci_cli.techniques.contract import PlannedSegment, SegmentFailed
 
         step = job.retime.step
         if self.action == "wait":

@@ -9,7 +9,7 @@ from paci_cli.techniques._motion import PlannedMotionSpec
 from paci_cli.techniques.base import TargetRef
 
 if TYPE_CHECKING:
-    from paci_cli.compile.job import PlannedSegment, SegmentJob
+    from paci_cli.techniques.contract import PlannedSegment, SegmentJob
 
 
 class UserDefinedPlan(PlannedMotionSpec, title="plan: user_defined"):
@@ -24,7 +24,7 @@ class UserDefinedPlan(PlannedMotionSpec, title="plan: user_defined"):
 
     def plan(self, job: SegmentJob) -> PlannedSegment:
         """Straight joint motion if free, else the OMPL planner; shortened, retimed."""
-        from paci_cli.compile.motion import finish, free_path
+        from paci_cli.techniques.services import finish, free_path
 
         path = free_path(job, job.start, job.targets[0], ("goal",))
         return finish(job, path, ("goal",))

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.controllers import CONTROLLERS
 from paci_cli.controllers.base import Situation
 from paci_cli.controllers.stop_and_go import RESUME_DWELL, RESUME_HYSTERESIS
+from paci_cli.formats.distances import SafetyDistances
 from paci_cli.kin.collision import CapsuleSet
 from paci_cli.kin.retime import hold
 from paci_cli.run.detours import Attempt, Problem

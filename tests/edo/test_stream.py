@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
+from paci_cli.edo.steps import Sampling, Step, from_plan, from_run, select
 from paci_cli.edo.stream import plan_overrides, stretch_override
 from paci_cli.human.synth import Obstruction
 from paci_cli.run.loop import RunOptions
-from paci_cli.send.stream import Sampling, Step, from_plan, from_run, select
 from tests.edo.conftest import segment_plan_file
 from tests.run.helpers import example_plan
 
@@ -107,7 +107,7 @@ from hypothesis import strategies as st  # noqa: E402
     st.floats(0.05, 0.5),
 )
 def test_waypoints_keep_their_spacing_and_their_chords_near_the_path(coeffs, n, resolution, gap):
-    from paci_cli.send.stream import _waypoints
+    from paci_cli.edo.steps import _waypoints
 
     t = [k * 0.01 for k in range(n)]
     # a smooth joint path: a cubic in time per joint

@@ -7,11 +7,11 @@ import pytest
 from typer.testing import CliRunner
 
 from paci_cli.cli.app import app
-from paci_cli.compile.hov import interference
 from paci_cli.compile.pipeline import CompileOptions, compile_loaded
 from paci_cli.human.occupancy import VolumeFileError, build_grid, load_volumes
 from paci_cli.human.trace import load_trace
 from paci_cli.spec.load import load_task
+from paci_cli.techniques.occupancy_candidates import interference
 from tests.conftest import EXAMPLES, write
 
 TASK = """version: 1

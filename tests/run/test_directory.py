@@ -8,7 +8,7 @@ import pytest
 
 from paci_cli.api import read_plan, run_plan_files
 from paci_cli.errors import UserError
-from paci_cli.run.directory import check_against_plan, read_run_directory
+from paci_cli.results.directory import check_against_plan, read_run_directory
 from paci_cli.run.loop import RunOptions
 from tests.run.helpers import example_plan_file
 

@@ -6,8 +6,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from paci_cli.behaviors.base import SafetyDistances
 from paci_cli.errors import UserError
+from paci_cli.formats.distances import SafetyDistances
 from paci_cli.sweep.grid import MAX_AXIS_VALUES, MAX_POINTS, Grid, distances_of, parse_axis
 
 BASE = SafetyDistances(reaction=0.15, inflation=0.10, emergency=0.03, alert=0.30)

@@ -191,10 +191,10 @@ def from_run(run_dir: Path, plan: Plan, segments: list[str], sampling: Sampling)
     """What the run did: its commanded path, stopping and dwelling where it stopped.
 
     The run directory is read and checked against the plan first
-    (:func:`paci_cli.run.directory.check_against_plan`): its plan, segments, joint limits and
+    (:func:`paci_cli.results.directory.check_against_plan`): its plan, segments, joint limits and
     continuity, so an edited telemetry.csv is refused, never streamed.
     """
-    from paci_cli.run.directory import check_against_plan, read_run_directory
+    from paci_cli.results.directory import check_against_plan, read_run_directory
 
     run = read_run_directory(run_dir)
     check_against_plan(run, plan)

@@ -6,7 +6,6 @@ import time
 
 import numpy as np
 
-from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
 from paci_cli.kin.cartesian import LineFailed, follow_line
 from paci_cli.kin.planning import (
     PLANNING_MARGIN,
@@ -21,6 +20,7 @@ from paci_cli.kin.planning import (
 from paci_cli.kin.retime import RetimeFailed, retime_path
 from paci_cli.kin.robot import FloatArray
 from paci_cli.plan.model import TrajectoryRef
+from paci_cli.techniques.contract import PlannedSegment, SegmentFailed, SegmentJob
 
 Loc = tuple[str | int, ...]
 

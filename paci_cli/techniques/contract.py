@@ -1,4 +1,9 @@
-"""What a technique gets to plan one segment, and what it gives back."""
+"""The technique contract: what a technique gets to plan one segment, and what it gives back.
+
+A technique module depends on this contract and on :mod:`paci_cli.techniques.services`, never
+on the compiler's internals; the compiler (:mod:`paci_cli.compile.pipeline`) builds the job and
+collects the result.
+"""
 
 from __future__ import annotations
 

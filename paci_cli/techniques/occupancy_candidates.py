@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from paci_cli.compile.job import PlannedSegment, SegmentFailed, SegmentJob
-from paci_cli.compile.motion import finish, free_path, trajectory_ref
 from paci_cli.human.occupancy import Occupancy, VolumeFileError, load_volumes
 from paci_cli.kin.collision import CollisionWorld, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.plan.model import CandidateRef
+from paci_cli.techniques.contract import PlannedSegment, SegmentFailed, SegmentJob
+from paci_cli.techniques.services import finish, free_path, trajectory_ref
 
 
 def swept_cells(

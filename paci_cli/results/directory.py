@@ -17,7 +17,7 @@ from pydantic import ValidationError
 
 from paci_cli.errors import Diagnostic, UserError
 from paci_cli.plan.model import Plan
-from paci_cli.run.summary import Event, RunSummary
+from paci_cli.results.summary import Event, RunSummary
 
 MAX_RUN_FILE_BYTES = 512 << 20
 """Largest run file paci reads [bytes] (a run of hours at 100 Hz is far below)."""

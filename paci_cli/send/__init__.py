@@ -1,1 +1,0 @@
-"""Open-loop streams to a physical robot: what to send, checked before anything is sent."""
