@@ -193,10 +193,11 @@ def bench_run(repeats: int) -> dict[str, object]:
     out: dict[str, object] = {}
     for record, label in ((True, "with_run_directory"), (False, "without_recording")):
         best_result, best_wall = min(runs[record], key=lambda r: r[1])
-        out[f"case3_sim_over_wall_{label}"] = best_result.summary["total_time"] / best_wall
+        out[f"case3_sim_over_wall_{label}"] = best_result.summary.total_time / best_wall
     result = runs[True][0][0]
-    planned = set(result.context.planned_cycles)
-    cycles = [t * 1e6 for i, t in enumerate(result.context.cycle_times) if i not in planned]
+    diagnostics = result.context.diagnostics
+    planned = set(diagnostics.planned_cycles)
+    cycles = [t * 1e6 for i, t in enumerate(diagnostics.cycle_times) if i not in planned]
     out["case3_sim_over_wall_goal"] = 500.0
     out["cycle_us_outside_replans"] = {
         "p50": float(np.percentile(cycles, 50)),
@@ -207,6 +208,8 @@ def bench_run(repeats: int) -> dict[str, object]:
     # online planning latency: long obstructions of segment 5 at several places and seeds,
     # with the default costs (reconnect) and with replan made the cheaper way around
     latencies: dict[str, list[float]] = {"reconnect": [], "replan": []}
+    simulated: list[float] = []
+    failed = 0
     replan_first = plan.model_copy(deep=True)
     segment = next(s for s in replan_first.segments if s.id == "transfer-A-C")
     segment.behavior.costs["replan"] = CostRef(base=2.5, dist=0.15, delay=0.0)
@@ -225,15 +228,26 @@ def bench_run(repeats: int) -> dict[str, object]:
                 SimBackend(),
                 RunOptions(confirm_after=2.0, seed=seed),
             )
-            for kind, latency in result.context.plan_latencies:
-                latencies[kind].append(latency * 1e3)
+            for kind, ok, wall in result.context.diagnostics.planning:
+                latencies[kind].append(wall * 1e3)  # failed attempts included
+                failed += not ok
+            simulated += [
+                e["latency"] * 1e3 for e in result.events if e["type"] in ("replan", "reconnect")
+            ]
     for kind, values in latencies.items():
-        out[f"{kind}_latency_ms"] = {
+        out[f"{kind}_wall_latency_ms_failures_included"] = {
             "p50": float(np.percentile(values, 50)) if values else None,
             "p95": float(np.percentile(values, 95)) if values else None,
             "count": len(values),
-            "goal_p95": 15.0,
+            "goal_p95": 8.0,
         }
+    out["online_attempts_failed"] = failed
+    out["simulated_planning_latency_ms"] = {
+        "p50": float(np.percentile(simulated, 50)) if simulated else None,
+        "p95": float(np.percentile(simulated, 95)) if simulated else None,
+        "count": len(simulated),
+        "model": "setup 2 ms + 7.5 µs per validity check + 15 µs per gridpoint (run/latency.py)",
+    }
     query = DistanceQuery(robot, 0.026)
     reading = EmulatedSensor(trace).read(10.0)
     query.set_capsules(reading.capsules)
@@ -458,9 +472,9 @@ def _bench_closed_loop(folder: Path, plan, robot) -> dict[str, object]:
     ages = [float(r["feedback_age"]) for r in rows]
     return {
         "status": result.status,
-        "cycles": result.summary["cycles"],
+        "cycles": result.summary.cycles,
         "rate_hz_requested": 100.0,
-        "rate_hz_achieved": result.summary["cycles"] / times[-1] if times[-1] > 0 else None,
+        "rate_hz_achieved": result.summary.cycles / times[-1] if times[-1] > 0 else None,
         "wall_s": wall,
         "command_to_feedback_ms": (times[moved] - times[first_sent]) * 1e3,
         "feedback_age_ms_median": statistics.median(ages) * 1e3,
@@ -560,6 +574,76 @@ def bench_robots() -> dict[str, object]:
     return out
 
 
+def bench_limits(scenarios: int = 24) -> dict[str, object]:
+    """Largest commanded acceleration / limit, from telemetry.csv finite differences.
+
+    Seeded random obstructions of the moving segments of customization A (stops that begin
+    while the path accelerates, resumes, detours) and e-stops (the fail-safe's stop), each run
+    recorded and its joints differenced as a drive sees them.
+    """
+    import csv
+    import tempfile
+
+    from paci_cli.api import compile_task, robot_for_plan
+    from paci_cli.backends.sim import SimBackend
+    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
+    from paci_cli.human.synth import Obstruction, synthesize
+    from paci_cli.human.trace import load_trace, write_trace
+    from paci_cli.run.loop import RunOptions, run_plan
+    from paci_cli.run.recorder import RunRecorder
+
+    plan = compile_task(EXAMPLE)
+    robot = robot_for_plan(plan, "plan")
+    a_max = np.array(plan.robot.limits.acceleration)
+    rng = np.random.default_rng(11)
+    worst = 0.0
+    statuses: dict[str, int] = {}
+    with tempfile.TemporaryDirectory() as folder:
+        tmp = Path(folder)
+        for k in range(scenarios):
+            segment = str(rng.choice(["approach-A", "transfer-A-C", "lift-A", "transfer-C-B"]))
+            obstruction = Obstruction(
+                segment,
+                at=float(rng.uniform(0.1, 0.9)),
+                start=float(rng.uniform(-0.5, 3.0)),
+                duration=float(rng.uniform(0.3, 15.0)),
+            )
+            rows = synthesize(plan, robot, obstruction)
+            if rng.uniform() < 0.3:
+                rows = sorted(
+                    [*rows, (float(rng.uniform(1, 25)), "", (), 0.0, "estop")],
+                    key=lambda r: (r[0], r[4] != ""),
+                )
+            write_trace(tmp / "t.csv", rows)
+            trace = load_trace(tmp / "t.csv")
+            out = tmp / f"run{k}"
+            result = run_plan(
+                plan,
+                robot,
+                EmulatedSensor(trace, SensorOptions(seed=k)),
+                trace.estops(),
+                trace.confirms(),
+                SimBackend(),
+                RunOptions(confirm_after=2.0, seed=k),
+                RunRecorder(out, robot.joint_names),
+            )
+            statuses[result.status] = statuses.get(result.status, 0) + 1
+            with (out / "telemetry.csv").open() as f:
+                table = list(csv.DictReader(f))
+            if len(table) < 3:
+                continue
+            joints = [c for c in table[0] if c.startswith("q") and c[1:].isdigit()]
+            q = np.array([[float(r[c]) for c in joints] for r in table])
+            acc = np.diff(q, 2, axis=0) / 0.01**2
+            worst = max(worst, float(np.max(np.abs(acc) / a_max)))
+    return {
+        "scenarios": scenarios,
+        "statuses": statuses,
+        "max_commanded_acceleration_over_limit": worst,
+        "goal": "<= 1.0 (telemetry to 1e-9 rad: rounding adds at most 2e-5 rad/s²)",
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
@@ -573,7 +657,7 @@ def main() -> None:
         },
         "foundation": {**bench_cli(args.repeats), "kinematics": bench_kinematics()},
         "compile": {**bench_compile(args.repeats), **bench_compile_cli(args.repeats)},
-        "run": bench_run(args.repeats),
+        "run": {**bench_run(args.repeats), "limits": bench_limits()},
         "sweep": bench_sweep(),
         "edo": bench_edo(),
         "hov": bench_hov(),
