@@ -150,7 +150,7 @@ def _union_metadata(annotation: Any) -> list[Any]:
 
 
 def _is_target(members: list[Any]) -> bool:
-    from paci_cli.spec.targets import JointTarget, LocationTarget, PoseTarget
+    from paci_cli.formats.targets import JointTarget, LocationTarget, PoseTarget
 
     return any(m in (JointTarget, PoseTarget, LocationTarget) for m in members)
 

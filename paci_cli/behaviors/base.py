@@ -13,9 +13,9 @@ from typing import ClassVar, NamedTuple
 from pydantic import Field, field_validator
 from pydantic_core import PydanticCustomError
 
+from paci_cli.formats.common import NonNegativeFloat, PlanningBudget, PositiveFloat, StrictModel
 from paci_cli.formats.distances import SafetyDistances
 from paci_cli.registry import did_you_mean
-from paci_cli.spec.common import NonNegativeFloat, PlanningBudget, PositiveFloat, StrictModel
 
 
 class Cost(NamedTuple):

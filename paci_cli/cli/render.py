@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING
 from rich.console import Console, JustifyMethod
 from rich.table import Table
 
+from paci_cli.formats.targets import JointTarget, LocationTarget, PoseTarget
 from paci_cli.spec.load import LoadedTask
-from paci_cli.spec.targets import JointTarget, LocationTarget, PoseTarget
 from paci_cli.techniques import tool_operation
 
 if TYPE_CHECKING:

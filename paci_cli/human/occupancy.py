@@ -17,8 +17,8 @@ import numpy as np
 from pydantic import Field, ValidationError, field_validator
 
 from paci_cli.errors import Diagnostic, UserError
+from paci_cli.formats.common import StrictModel
 from paci_cli.human.trace import HumanTrace
-from paci_cli.spec.common import StrictModel
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)]
 Seconds = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from paci_cli.errors import Diagnostic
+from paci_cli.formats.targets import AnyTarget, LocationTarget
 from paci_cli.registry import did_you_mean
 from paci_cli.robots import RobotDescription
 from paci_cli.spec.load import LoadedTask
-from paci_cli.spec.targets import AnyTarget, LocationTarget
 from paci_cli.techniques import tool_operation
 from paci_cli.techniques.base import TechniqueSpec
 

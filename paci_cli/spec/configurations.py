@@ -14,14 +14,14 @@ import numpy as np
 import pinocchio as pin
 
 from paci_cli.errors import Diagnostic
+from paci_cli.formats.common import format_angle
+from paci_cli.formats.geometry import BoxObstacle, Branch, CapsuleObstacle, CylinderObstacle, Scene
+from paci_cli.formats.targets import AnyTarget, JointTarget, LocationTarget, PoseTarget
 from paci_cli.kin.collision import CollisionWorld, Contact, ObstacleShape
 from paci_cli.kin.ik import IkFailed, IkOptions, solve_ik
 from paci_cli.kin.planning import PLANNING_MARGIN
 from paci_cli.kin.robot import FloatArray, RobotModel
-from paci_cli.spec.common import format_angle
-from paci_cli.spec.geometry import BoxObstacle, Branch, CapsuleObstacle, CylinderObstacle, Scene
 from paci_cli.spec.load import LoadedTask
-from paci_cli.spec.targets import AnyTarget, JointTarget, LocationTarget, PoseTarget
 from paci_cli.spec.task import angle_scale
 
 Loc = tuple[str | int, ...]

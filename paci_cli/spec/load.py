@@ -15,7 +15,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from paci_cli.errors import Diagnostic, TaskFileError
-from paci_cli.spec.common import ANGLE_SCALE_KEY
+from paci_cli.formats.common import ANGLE_SCALE_KEY
 from paci_cli.spec.diagnose import diagnostics_from_validation, locate
 from paci_cli.spec.task import Task
 from paci_cli.spec.yaml_loader import LocDict, LocList, Mark, YamlLoadError, load_yaml_file

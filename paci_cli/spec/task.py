@@ -8,8 +8,7 @@ from pydantic import Field, field_validator
 
 from paci_cli.behaviors import BEHAVIORS
 from paci_cli.behaviors.base import BehaviorSpec
-from paci_cli.formats.distances import SafetyDistances
-from paci_cli.spec.common import (
+from paci_cli.formats.common import (
     FiniteFloat,
     Identifier,
     JointVector,
@@ -18,8 +17,9 @@ from paci_cli.spec.common import (
     Scale,
     StrictModel,
 )
-from paci_cli.spec.geometry import Scene
-from paci_cli.spec.planners import PlannerName
+from paci_cli.formats.distances import SafetyDistances
+from paci_cli.formats.geometry import Scene
+from paci_cli.formats.planners import PlannerName
 from paci_cli.techniques import TECHNIQUES
 from paci_cli.techniques.base import TechniqueSpec
 

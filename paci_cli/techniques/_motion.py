@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from paci_cli.spec.common import PlanningBudget, PositiveFloat, Scale
-from paci_cli.spec.planners import PlannerName
-from paci_cli.spec.targets import AnyTarget, StartTarget
+from paci_cli.formats.common import PlanningBudget, PositiveFloat, Scale
+from paci_cli.formats.planners import PlannerName
+from paci_cli.formats.targets import AnyTarget, StartTarget
 from paci_cli.techniques.base import TechniqueSpec
 
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, ClassVar, NamedTuple
 
-from paci_cli.spec.common import StrictModel
-from paci_cli.spec.targets import AnyTarget
+from paci_cli.formats.common import StrictModel
+from paci_cli.formats.targets import AnyTarget
 
 if TYPE_CHECKING:
     from paci_cli.techniques.contract import PlannedSegment, SegmentJob

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import Field
 
-from paci_cli.spec.targets import JointTarget, Target
+from paci_cli.formats.targets import JointTarget, Target
 from paci_cli.techniques._motion import MotionSpec
 from paci_cli.techniques.base import TargetRef
 

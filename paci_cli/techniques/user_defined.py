@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Literal
 
-from paci_cli.spec.targets import Target
+from paci_cli.formats.targets import Target
 from paci_cli.techniques._motion import PlannedMotionSpec
 from paci_cli.techniques.base import TargetRef
 

@@ -226,7 +226,7 @@ THROWAWAY = '''
 
     from typing import Literal
 
-    from paci_cli.spec.targets import Target
+    from paci_cli.formats.targets import Target
     from paci_cli.techniques.base import TechniqueSpec
 
 

@@ -7,8 +7,8 @@ import pytest
 from paci_cli.behaviors import BEHAVIORS
 from paci_cli.controllers import CONTROLLERS
 from paci_cli.errors import TaskFileError
+from paci_cli.formats.planners import PLANNERS
 from paci_cli.spec.load import load_task
-from paci_cli.spec.planners import PLANNERS
 from paci_cli.techniques import TECHNIQUES
 from tests.conftest import EXAMPLES, write
 

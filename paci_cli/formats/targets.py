@@ -6,8 +6,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Discriminator, Field, Tag
 
-from paci_cli.spec.common import Identifier, JointVector, StrictModel, Vec3
-from paci_cli.spec.geometry import Branch, Pose
+from paci_cli.formats.common import Identifier, JointVector, StrictModel, Vec3
+from paci_cli.formats.geometry import Branch, Pose
 
 
 class JointTarget(StrictModel):

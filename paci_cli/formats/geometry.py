@@ -8,7 +8,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 from pydantic_core import PydanticCustomError
 
-from paci_cli.spec.common import (
+from paci_cli.formats.common import (
     AngleVec3,
     Identifier,
     JointVector,
