@@ -1,7 +1,7 @@
-"""A new controller and behaviour are one module of another package: paci finds them everywhere.
+"""A new controller, behaviour and technique are one module of another package: paci finds them.
 
 The throwaway package lives in a temporary folder with its own ``*.dist-info`` (entry points
-``paci.controllers`` and ``paci.behaviors``), put on the path of a fresh ``paci`` process:
+``paci.controllers``, ``paci.behaviors``, ``paci.techniques``), put on the path of a fresh ``paci`` process:
 nothing in paci changes, yet ``kinds``, the task schema, validation, compile, run and the
 telemetry columns know the new kinds.
 """
@@ -22,15 +22,32 @@ from typing import ClassVar, Literal
 
 from paci_cli.behaviors.base import BehaviorSpec, Cost
 from paci_cli.controllers.base import Controller, Situation
+from paci_cli.formats.targets import JointTarget
+from paci_cli.techniques.base import TargetRef, TechniqueSpec
+
+
+class Straight(TechniqueSpec):
+    """Straight: a collision-checked straight joint motion (a throwaway test technique)."""
+
+    technique: Literal["straight"]
+    goal: JointTarget
+
+    def targets(self):
+        return [TargetRef(("goal",), self.goal)]
+
+    def plan(self, job):
+        from paci_cli.techniques.services import finish, free_path
+
+        return finish(job, free_path(job, job.start, job.targets[0], ("goal",)), ("goal",))
 
 
 class SlowDown(Controller):
-    """Slow down: stop within twice the reaction distance (a throwaway test controller)."""
+    """Slow down: stop a little before the reaction distance (a throwaway test controller)."""
 
     kind: ClassVar[str] = "slow_down"
 
     def update(self, situation: Situation) -> float:
-        self.blocked = situation.distance <= 2 * self.segment.distances.reaction
+        self.blocked = situation.distance <= 1.2 * self.segment.distances.reaction
         return 0.0 if self.blocked else 1.0
 
 
@@ -51,6 +68,9 @@ slow_down = paci_throwaway.careful:SlowDown
 
 [paci.behaviors]
 careful = paci_throwaway.careful:Careful
+
+[paci.techniques]
+straight = paci_throwaway.careful:Straight
 """
 
 TASK = """version: 1
@@ -58,6 +78,9 @@ name: careful-task
 segments:
   - id: reach
     plan: {technique: user_defined, goal: {joints: [0.5, 0.6, 0.8, 0, 0.9, 0]}}
+    behavior: careful
+  - id: back
+    plan: {technique: straight, goal: {joints: [0, 0.3, 0.6, 0, 0.6, 0]}}
     behavior: careful
 """
 
@@ -92,10 +115,14 @@ def test_kinds_and_the_schema_list_the_new_kinds(plugin_env, tmp_path):
     _, env = plugin_env
     kinds = json.loads(paci(env, "kinds", "--json").stdout)
     found = {(k["family"], k["kind"]) for k in kinds}
-    assert {("controller", "slow_down"), ("behavior", "careful")} <= found
+    assert {
+        ("controller", "slow_down"),
+        ("behavior", "careful"),
+        ("technique", "straight"),
+    } <= found
     assert paci(env, "schema", "-o", str(tmp_path)).returncode == 0
     schema = (tmp_path / "task.schema.json").read_text()
-    assert '"careful"' in schema
+    assert '"careful"' in schema and '"straight"' in schema
 
 
 def test_a_task_with_the_new_behaviour_validates_compiles_runs_and_records_its_cost(
@@ -118,7 +145,8 @@ def test_a_task_with_the_new_behaviour_validates_compiles_runs_and_records_its_c
         header = next(csv.reader(f))
     assert "cost_slow_down" in header
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["segments"][0]["behavior"] == "careful"
+    assert [s["behavior"] for s in summary["segments"]] == ["careful", "careful"]
+    assert json.loads(plan.read_text())["segments"][1]["technique"] == "straight"
 
 
 def test_without_the_package_the_kind_is_unknown(tmp_path):

@@ -9,7 +9,19 @@ from __future__ import annotations
 from paci_cli.registry import Registry
 from paci_cli.techniques.base import TechniqueSpec
 
-TECHNIQUES: Registry[type[TechniqueSpec]] = Registry("technique")
+
+def _accept(name: str, value: type[TechniqueSpec]) -> str | None:
+    if not (isinstance(value, type) and issubclass(value, TechniqueSpec)):
+        return f"{value!r} is not a paci_cli.techniques.base.TechniqueSpec"
+    if value.kind_name() != name:
+        kind = value.kind_name()
+        return f"the entry point is named {name!r} but the technique's kind is {kind!r}"
+    if value.plan is TechniqueSpec.plan:
+        return f"technique {name!r} does not implement plan(job)"
+    return None
+
+
+TECHNIQUES: Registry[type[TechniqueSpec]] = Registry("technique", "paci.techniques", _accept)
 
 
 def _register_builtins() -> None:

@@ -5,11 +5,8 @@ import json
 import pytest
 from typer.testing import CliRunner
 
-from paci_cli.api import file_schemas, list_kinds
-from paci_cli.behaviors import BEHAVIORS
+from paci_cli.api import file_schemas
 from paci_cli.cli.app import app
-from paci_cli.controllers import CONTROLLERS
-from paci_cli.techniques import TECHNIQUES
 from tests.conftest import ROOT
 
 runner = CliRunner()
@@ -29,17 +26,33 @@ def test_schema_command_writes_the_schema(tmp_path):
     assert set(written["required"]) == {"version", "name", "segments"}
 
 
-def test_kinds_lists_every_registered_kind():
+PAPER_TABLE_1 = {
+    "technique": {
+        "user_defined",
+        "human_occupancy_volumes",
+        "relevant_trajectory",
+        "tool_operation",
+    },
+    "behavior": {
+        "limited_time_stop",
+        "unlimited_time_stop",
+        "robot_trajectory_non_restrictive",
+        "robot_trajectory_restrictive",
+        "human_contact",
+    },
+    "controller": {"stop_and_go", "replan", "reconnect", "alert", "allowed_contact", "fail_safe"},
+    "backend": {"sim", "edo"},
+}
+
+
+def test_kinds_lists_the_papers_table_1_with_a_description_each():
     result = runner.invoke(app, ["kinds", "--json"])
     assert result.exit_code == 0
-    listed = {(k["family"], k["kind"]) for k in json.loads(result.stdout)}
-    for family, registry in (
-        ("technique", TECHNIQUES),
-        ("behavior", BEHAVIORS),
-        ("controller", CONTROLLERS),
-    ):
-        assert {(family, k) for k in registry.kinds()} <= listed
-    assert all(info.doc for info in list_kinds())
+    kinds = json.loads(result.stdout)
+    for family, names in PAPER_TABLE_1.items():
+        assert names <= {k["kind"] for k in kinds if k["family"] == family}, family
+    assert all(k["doc"] and k["doc"] != "(no description)" for k in kinds)
+    assert len(kinds) == len({(k["family"], k["kind"]) for k in kinds})  # no kind twice
 
 
 def test_every_diagnostic_code_is_documented():

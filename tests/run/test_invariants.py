@@ -71,12 +71,16 @@ def test_commands_keep_the_joint_limits_and_stops_hold_still(tmp_path, s):
 @given(s=scenario)
 def test_a_replanned_path_keeps_out_of_the_inflated_volume(tmp_path, s):
     plan_a, robot_a = example_plan()
-    s = {**s, "duration": 15.0, "segment": "transfer-A-C"}
+    # a forearm across the middle of segment 5 for 15 s: the robot goes around (or, if the
+    # forearm lands on it, fails safe) — either way the property has something to check
+    s = {**s, "duration": 15.0, "segment": "transfer-A-C", "at": 0.3 + 0.4 * s["at"] % 0.4}
+    s["start"] = min(max(s["start"], 0.0), 1.0)
     result, _ = _run(plan_a, robot_a, tmp_path, s)
+    assert result.context.detours or result.status == "failsafe"
     query = DistanceQuery(robot_a, payload_radius=0.0)
     for _, capsules, inflation, path in result.context.detours:
         query.set_capsules(capsules)
-        assert min(query.distance(q) for q in path[::3]) >= inflation - 0.01
+        assert min(query.distance(q) for q in path) >= inflation - 0.01
 
 
 @SETTINGS
