@@ -80,7 +80,7 @@ def urdf_model(urdf: UrdfAnswers, tool_frame: str, acceleration: float) -> dict[
 def joint_names(robot: dict[str, Any], folder: Path, deg: bool) -> list[str] | str:
     """The planning joints of the task's robot, in configuration order, or why unknown."""
     from paci_cli.errors import UserError
-    from paci_cli.robots import BUILTIN_ROBOTS, RobotDescription, builtin_description
+    from paci_cli.robots import BUILTIN_ROBOTS, builtin_description
 
     model = robot.get("model", "edo")
     if isinstance(model, str):
@@ -88,19 +88,26 @@ def joint_names(robot: dict[str, Any], folder: Path, deg: bool) -> list[str] | s
             return f"no registered robot {model!r}"
         description = builtin_description(model)
     elif isinstance(model, dict):
+        # the same description the validator builds: gripper, planning joints, package folders
+        from pydantic import ValidationError
+
+        from paci_cli.spec.robot import urdf_description
+        from paci_cli.spec.task import RobotSpec
+
         scale = math.pi / 180.0 if deg else 1.0
+        block = dict(robot)
+        urdf = dict(model)
+        for key in ("acceleration_limits", "velocity_limits"):
+            if urdf.get(key) is not None:
+                urdf[key] = [float(a) * scale for a in urdf[key]]
+        block["model"] = urdf
+        block.pop("home", None)
         try:
-            description = RobotDescription(
-                name=str(model.get("urdf")),
-                urdf=str(model.get("urdf")),
-                tool_frame=str(model.get("tool_frame")),
-                acceleration_limits=[
-                    float(a) * scale for a in model.get("acceleration_limits", [])
-                ],
-                base_dir=str(folder),
-            )
-        except (ValueError, TypeError) as exc:
+            spec = RobotSpec.model_validate(block)
+        except (ValidationError, ValueError, TypeError) as exc:
             return f"the robot block is not usable: {exc}"
+        dirs = [str((folder / d).resolve()) for d in spec.package_dirs]
+        description = urdf_description(spec, folder, dirs)
     else:
         return "the robot block is not usable"
     from paci_cli.kin.robot import load_robot

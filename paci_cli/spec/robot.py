@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from paci_cli.errors import Diagnostic
 from paci_cli.robots import (
     BUILTIN_ROBOTS,
@@ -10,6 +12,7 @@ from paci_cli.robots import (
     builtin_description,
 )
 from paci_cli.spec.load import LoadedTask
+from paci_cli.spec.task import RobotSpec, UrdfRobot
 
 
 def describe_robot(loaded: LoadedTask) -> tuple[RobotDescription | None, list[Diagnostic]]:
@@ -66,22 +69,26 @@ def describe_robot(loaded: LoadedTask) -> tuple[RobotDescription | None, list[Di
             )
     if problems:
         return None, problems
+    return urdf_description(spec, base, package_dirs), []
+
+
+def urdf_description(spec: RobotSpec, base: Path, package_dirs: list[str]) -> RobotDescription:
+    """The description of a URDF robot block (paths already checked, relative to ``base``)."""
+    urdf = spec.model
+    assert isinstance(urdf, UrdfRobot)  # callers pass URDF robot blocks only (not user input)
     gripper = GripperDescription(**urdf.gripper.model_dump()) if urdf.gripper is not None else None
-    return (
-        RobotDescription(
-            name=urdf.urdf,
-            urdf=urdf.urdf,
-            srdf=urdf.srdf,
-            tool_frame=urdf.tool_frame,
-            velocity_limits=list(urdf.velocity_limits) if urdf.velocity_limits else None,
-            acceleration_limits=list(urdf.acceleration_limits),
-            gripper=gripper,
-            joints=list(spec.joints) if spec.joints is not None else None,
-            group=urdf.group,
-            fixed=dict(urdf.fixed),
-            package_dirs=package_dirs,
-            collision=urdf.collision,
-            base_dir=str(base),
-        ),
-        [],
+    return RobotDescription(
+        name=urdf.urdf,
+        urdf=urdf.urdf,
+        srdf=urdf.srdf,
+        tool_frame=urdf.tool_frame,
+        velocity_limits=list(urdf.velocity_limits) if urdf.velocity_limits else None,
+        acceleration_limits=list(urdf.acceleration_limits),
+        gripper=gripper,
+        joints=list(spec.joints) if spec.joints is not None else None,
+        group=urdf.group,
+        fixed=dict(urdf.fixed),
+        package_dirs=package_dirs,
+        collision=urdf.collision,
+        base_dir=str(base),
     )

@@ -351,3 +351,22 @@ def test_locations_and_segments_are_asked_in_table_order(
         if key is not None:
             asked.append(key)
     assert asked[: len(keys)] == keys
+
+
+def test_joint_names_of_a_urdf_robot_use_the_validators_description():
+    """A Panda given by path, with its hand as the gripper: the 7 arm joints are asked."""
+    from paci_cli.authoring.robot import joint_names
+    from paci_cli.robots import ROBOTS_DIR
+
+    panda = ROBOTS_DIR / "panda"
+    block = {
+        "model": {
+            "urdf": str(panda / "panda.urdf"),
+            "srdf": str(panda / "panda.srdf"),
+            "tool_frame": "panda_hand_tcp",
+            "acceleration_limits": [10.0] * 7,
+            "gripper": {"max_width": 0.08, "speed": 0.05, "joints": ["panda_finger_joint1"]},
+        }
+    }
+    names = joint_names(block, panda, deg=False)
+    assert names == [f"panda_joint{k}" for k in range(1, 8)], names
