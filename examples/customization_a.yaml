@@ -41,8 +41,10 @@ defaults:
 
 segments:
   # 1. From stand-by to above the first component: a large motion that may meet the operator.
+  #    At half speed: at full speed (tool up to 0.47 m/s) the robot would need 0.22 m to stop
+  #    short of a still operator, more than t - emergency distance = 0.12 m.
   - id: approach-A
-    plan: {technique: user_defined, goal: {location: A, offset: [0, 0, 0.10]}}
+    plan: {technique: user_defined, goal: {location: A, offset: [0, 0, 0.10]}, velocity_scale: 0.5}
     behavior: limited_time_stop
   # 2-4. Pick at A: precise, undisturbed moves.
   - id: descend-A
@@ -128,5 +130,5 @@ segments:
     plan: {technique: user_defined, goal: {joints: [-60, 20, 60, 0, 60, 0]}}
     behavior: limited_time_stop
   - id: home
-    plan: {technique: user_defined, goal: {joints: [0, 0, 0, 0, 0, 0]}}
-    behavior: limited_time_stop
+    plan: {technique: user_defined, goal: {joints: [0, 0, 0, 0, 0, 0]}, velocity_scale: 0.5}
+    behavior: limited_time_stop   # at half speed, to stop within t - emergency (as approach-A)

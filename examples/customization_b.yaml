@@ -16,7 +16,7 @@ scene:
 segments:
   - id: approach-A
     description: The first component now comes from D.
-    plan: {technique: user_defined, goal: {location: D, offset: [0, 0, 0.10]}}
+    plan: {technique: user_defined, goal: {location: D, offset: [0, 0, 0.10]}, velocity_scale: 0.5}
   - id: descend-A
     plan:
       technique: relevant_trajectory

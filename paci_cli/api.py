@@ -148,8 +148,11 @@ def compile_task(
         PlanningError: segments cannot be planned.
     """
     from paci_cli.compile.pipeline import CompileOptions, compile_loaded
+    from paci_cli.io import check_output_file
     from paci_cli.plan.io import seal, write_plan
 
+    if out is not None:
+        check_output_file(out)  # before any work: an output name that is a folder
     loaded = load_task(path, display if display is not None else str(path))
     plan = compile_loaded(loaded, CompileOptions(seed=seed, step=step), progress)
     if out is not None:
@@ -168,6 +171,7 @@ def robot_for_plan(plan: Plan, display: str) -> Any:
     """Load the robot a plan was compiled for; refuse it if the model changed since."""
     from paci_cli.errors import RobotModelError
     from paci_cli.kin.robot import load_robot
+    from paci_cli.plan.checks import check_against_robot
     from paci_cli.plan.io import check_robot
     from paci_cli.robots import RobotDescription
 
@@ -178,6 +182,7 @@ def robot_for_plan(plan: Plan, display: str) -> Any:
 
         raise PlanFileError(str(exc), [Diagnostic(display, 0, 0, "plan-file", str(exc))]) from None
     check_robot(plan, robot.name, robot.sha256, display)
+    check_against_robot(plan, robot, display)
     return robot
 
 
@@ -206,9 +211,13 @@ def run_plan_files(
     robot = robot_for_plan(plan, str(plan_path))
     trace = load_trace(trace_path, str(trace_path))
     recorder = RunRecorder(out, robot.joint_names) if out is not None else None
-    return simulate(
-        plan, robot, trace, sensor_options or SensorOptions(), options, recorder, on_cycle
-    )
+    try:
+        return simulate(
+            plan, robot, trace, sensor_options or SensorOptions(), options, recorder, on_cycle
+        )
+    finally:
+        if recorder is not None:
+            recorder.discard()  # a run that failed leaves no staging folder behind
 
 
 def synthesize_trace(plan_path: Path, out: Path, obstruction: Any = None, **settings: Any) -> int:

@@ -7,6 +7,7 @@ import typer
 from paci_cli import __version__
 from paci_cli.cli import (
     author,
+    boundary,
     compare,
     compile,
     hov,
@@ -64,4 +65,4 @@ app.command()(kinds.kinds)
 
 def main() -> None:
     """Console-script entry point."""
-    app()
+    boundary.main(app)

@@ -51,6 +51,9 @@ def run(
         ),
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
+    allow_stale: Annotated[
+        bool, typer.Option("--allow-stale", help="Use the plan even if its task file changed.")
+    ] = False,
 ) -> None:
     """Execute a plan against a human trace; write summary.json, events.jsonl, telemetry.csv."""
     from paci_cli.api import run_plan_files
@@ -58,7 +61,10 @@ def run(
     from paci_cli.cli.render import print_run_table
     from paci_cli.errors import Diagnostic, UserError
     from paci_cli.human.sensor import SensorOptions
+    from paci_cli.plan.io import check_plan_file_fresh
     from paci_cli.run.loop import RunOptions
+
+    check_plan_file_fresh(plan, allow_stale)
 
     if backend not in BACKENDS:
         raise UserError(

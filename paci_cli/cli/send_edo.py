@@ -34,6 +34,9 @@ def send_edo(
     heartbeat: Annotated[
         bool, typer.Option(help="Arm the robot's watchdog: it brakes if paci dies.")
     ] = False,
+    allow_stale: Annotated[
+        bool, typer.Option("--allow-stale", help="Use the plan even if its task file changed.")
+    ] = False,
 ) -> None:
     """Stream a plan (or what a run did) to a Comau e.DO, every command acknowledged."""
     from paci_cli.api import send_to_edo
@@ -53,6 +56,10 @@ def send_edo(
             recorder.save()
         print("the e.DO is calibrated")
         return
+    from paci_cli.plan.io import check_plan_file_fresh
+
+    if plan is not None or not source.is_dir():
+        check_plan_file_fresh(plan if plan is not None else source, allow_stale)
 
     def ask(count: int) -> None:
         if dry_run or yes:

@@ -71,6 +71,9 @@ def sweep(
         float, typer.Option(help="S_p: human approach speed [m/s].", min=0)
     ] = 1.6,
     intrusion: Annotated[float, typer.Option(help="S_p: intrusion distance C [m].", min=0)] = 0.0,
+    allow_stale: Annotated[
+        bool, typer.Option("--allow-stale", help="Use the plan even if its task file changed.")
+    ] = False,
 ) -> None:
     """Run the chosen segments over a grid of parameters; write results, summary and plot."""
     import os
@@ -85,8 +88,11 @@ def sweep(
     )
 
     from paci_cli.api import run_sweep
+    from paci_cli.plan.io import check_plan_file_fresh
     from paci_cli.sweep.executors import DaskCluster, InProcess, ProcessPool
     from paci_cli.sweep.separation import SeparationParameters
+
+    check_plan_file_fresh(plan, allow_stale)
 
     if scheduler is not None or dask_local is not None:
         executor: object = (

@@ -193,6 +193,7 @@ def compile_loaded(
     options = options or CompileOptions()
     began = time.perf_counter()
     problems, resolution = check_task(loaded)
+    problems = [p for p in problems if p.severity == "error"]  # warnings do not stop a compile
     if problems or resolution is None:
         raise TaskFileError(f"{loaded.display}: {len(problems)} problem(s)", problems)
     checked = time.perf_counter()

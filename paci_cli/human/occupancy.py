@@ -24,6 +24,12 @@ Probability = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)]
 Seconds = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 WORKSPACE_RADIUS = 2.0
 """Occupancy farther than this from the robot base [m] is outside any cell paci plans in."""
+MAX_BUILD_CELLS = 20_000_000
+"""Most voxel tests one ``hov build`` may make (sum over samples and parts): its work bound."""
+MAX_BUILD_SAMPLES = 1_000_000
+"""Most trace samples one ``hov build`` may take (traces x duration x rate)."""
+MAX_VOXELS = 2_000_000
+"""Most voxels a grid file may list."""
 
 
 class VolumeFileError(UserError):
@@ -50,7 +56,10 @@ class VoxelGrid(StrictModel):
     voxel: Annotated[float, Field(gt=0.0, le=1.0, allow_inf_nan=False)]
     origin: Annotated[list[float], Field(min_length=3, max_length=3)]
     thresholds: Annotated[list[Probability], Field(min_length=1)]
-    voxels: list[Annotated[list[float], Field(min_length=5, max_length=5)]]
+    voxels: Annotated[
+        list[Annotated[list[float], Field(min_length=5, max_length=5)]],
+        Field(max_length=MAX_VOXELS),
+    ]
     samples: int = 0
     traces: int = 0
     window: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None
@@ -206,6 +215,11 @@ def _segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.nd
     return distances
 
 
+def _too_large(traces: list[HumanTrace], message: str, hint: str) -> UserError:
+    names = [t.source for t in traces if t.source] or ["--human"]
+    return UserError(message, [Diagnostic(names[0], 0, 0, "too-large", message, hint)])
+
+
 def build_grid(
     traces: list[HumanTrace],
     voxel: float,
@@ -224,12 +238,23 @@ def build_grid(
     occupied: dict[tuple[int, int, int], list[int]] = {}
     samples_total = 0
     origin = np.array([-WORKSPACE_RADIUS] * 3)
+    cells = math.floor(2 * WORKSPACE_RADIUS / voxel)
     runs: dict[tuple[int, int, int], list[float]] = {}
+    plan: list[tuple[HumanTrace, int, int]] = []
     for trace in traces:
-        tracks = {n: t.arrays() for n, t in trace.parts.items() if n not in exclude}
         first = 0 if window is None else max(0, math.ceil(window[0] * rate))
         last = math.floor(trace.duration * rate) if window is None else math.floor(window[1] * rate)
-        steps = max(0, last - first + 1)
+        plan.append((trace, first, max(0, last - first + 1)))
+    if sum(steps for _, _, steps in plan) > MAX_BUILD_SAMPLES:
+        raise _too_large(
+            traces,
+            f"{sum(s for _, _, s in plan)} samples (traces x duration x rate) exceed the "
+            f"{MAX_BUILD_SAMPLES} one build takes",
+            "lower --rate or give a --window",
+        )
+    work = 0
+    for trace, first, steps in plan:
+        tracks = {n: t.arrays() for n, t in trace.parts.items() if n not in exclude}
         last_on: dict[tuple[int, int, int], int] = {}
         start_on: dict[tuple[int, int, int], int] = {}
         for s in range(steps):
@@ -240,8 +265,21 @@ def build_grid(
                 if i < 0:
                     continue
                 a, b, r = starts[i], ends[i], radii[i]
-                lo = np.floor((np.minimum(a, b) - r - origin) / voxel).astype(int)
-                hi = np.floor((np.maximum(a, b) + r - origin) / voxel).astype(int)
+                lo = np.floor((np.minimum(a, b) - r - origin) / voxel)
+                hi = np.floor((np.maximum(a, b) + r - origin) / voxel)
+                lo, hi = (
+                    np.clip(lo, 0, cells - 1).astype(int),
+                    np.clip(hi, -1, cells - 1).astype(int),
+                )
+                if np.any(hi < lo):
+                    continue  # the part is outside the workspace
+                work += int(np.prod(hi - lo + 1))
+                if work > MAX_BUILD_CELLS:
+                    raise _too_large(
+                        [trace],
+                        f"the traces need more than {MAX_BUILD_CELLS} voxel tests",
+                        "use a larger --voxel, a lower --rate or a --window",
+                    )
                 grid = np.stack(
                     np.meshgrid(
                         *(np.arange(a0, a1 + 1) for a0, a1 in zip(lo, hi, strict=True)),
@@ -250,7 +288,10 @@ def build_grid(
                     axis=-1,
                 ).reshape(-1, 3)
                 centres = origin + (grid + 0.5) * voxel
-                inside = grid[_segment_distance(centres, a, b) <= r]
+                keep = (_segment_distance(centres, a, b) <= r) & (
+                    np.linalg.norm(centres, axis=1) <= WORKSPACE_RADIUS
+                )
+                inside = grid[keep]
                 current.update(map(tuple, inside.tolist()))
             for key in current:
                 occupied.setdefault(key, [0])[0] += 1

@@ -22,6 +22,14 @@ COLUMNS = ("time", "part", "x1", "y1", "z1", "x2", "y2", "z2", "radius", "event"
 EVENTS = ("confirm", "estop")
 MAX_PROBLEMS = 50
 """Stop collecting problems after this many (a wrong file would list every line)."""
+MAX_TRACE_BYTES = 64 << 20
+"""Largest trace file paci reads [bytes]."""
+MAX_TIME = 86_400.0
+"""Latest time stamp a trace may have [s] (a day: longer is a unit mistake)."""
+MAX_COORDINATE = 20.0
+"""Largest |coordinate| of a body part in the robot base frame [m]."""
+MAX_RADIUS = 2.0
+"""Largest radius of a body part's capsule [m]."""
 
 
 class TraceFileError(UserError):
@@ -78,7 +86,7 @@ def _col(name: str) -> int:
 
 
 def _rows(path: Path) -> Iterator[tuple[int, list[str]]]:
-    with path.open(newline="", encoding="utf-8") as handle:
+    with path.open(newline="", encoding="utf-8-sig") as handle:
         reader = csv.reader(handle)
         for row in reader:
             yield reader.line_num, row
@@ -100,11 +108,18 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
     def problem(line: int, col: int, code: str, message: str, hint: str | None = None) -> None:
         problems.append(Diagnostic(name, line, col, code, message, hint))
 
-    if not path.is_file():
+    try:
+        info = path.stat()
+    except (OSError, ValueError):
+        info = None
+    if info is None or not path.is_file():
+        message = f"no such file: {name}" if info is None else f"{name} is not a regular file"
         raise TraceFileError(
-            f"no such trace {name}",
-            [Diagnostic(name, 0, 0, "file-not-found", f"no such file: {name}")],
+            f"no such trace {name}", [Diagnostic(name, 0, 0, "file-not-found", message)]
         )
+    if info.st_size > MAX_TRACE_BYTES:
+        message = f"the trace has {info.st_size} bytes; paci reads at most {MAX_TRACE_BYTES}"
+        raise TraceFileError(message, [Diagnostic(name, 0, 0, "file-too-large", message)])
     parts: dict[str, PartTrack] = {}
     events: list[TraceEvent] = []
     last_time = -math.inf
@@ -140,6 +155,15 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
                 continue
             if not math.isfinite(t):
                 problem(line, 1, "trace-value", f"time: {cells[0]} is not a finite number")
+                continue
+            if not 0.0 <= t <= MAX_TIME:
+                problem(
+                    line,
+                    1,
+                    "trace-value",
+                    f"time {t:g} s is outside [0, {MAX_TIME:g}] s",
+                    "times are seconds from the start of the recording",
+                )
                 continue
             if t < last_time:
                 problem(
@@ -191,6 +215,17 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
                     break
                 if not math.isfinite(value):
                     problem(line, col, "trace-value", f"{COLUMNS[col - 1]}: {text} is not finite")
+                    bad = True
+                    break
+                bound = MAX_RADIUS if k == 6 else MAX_COORDINATE
+                if abs(value) > bound:
+                    problem(
+                        line,
+                        col,
+                        "trace-value",
+                        f"{COLUMNS[col - 1]}: {value:g} m is beyond {bound:g} m",
+                        "positions are metres in the robot base frame",
+                    )
                     bad = True
                     break
                 values.append(value)

@@ -128,8 +128,14 @@ def solve_ik(
 
     Raises:
         IkFailed: no seed converged.
+        ValueError: ``q_ref`` is not one finite value per joint (the caller checks the dof).
     """
     options = options or IkOptions()
+    q_ref = np.asarray(q_ref, dtype=float)
+    if q_ref.shape != (robot.nq,) or not np.all(np.isfinite(q_ref)):
+        raise ValueError(
+            f"q_ref must be {robot.nq} finite joint values [rad], got shape {q_ref.shape}"
+        )
     analytic = _analytic(robot)
     if analytic is not None:
         exact = analytic.solve(target)
@@ -140,7 +146,7 @@ def solve_ik(
             )
     rng = np.random.default_rng(options.seed)
     data = robot.model.createData()
-    seeds = [np.clip(np.asarray(q_ref, dtype=float), robot.lower, robot.upper)]
+    seeds = [np.clip(q_ref, robot.lower, robot.upper)]
     seeds += [rng.uniform(robot.lower, robot.upper) for _ in range(options.random_seeds)]
     fallback = [rng.uniform(robot.lower, robot.upper) for _ in range(options.fallback_seeds)]
     solutions: list[IkSolution] = []

@@ -14,6 +14,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from paci_cli.errors import RobotModelError
+from paci_cli.kin.sanity import check_model, read_robot_file
 from paci_cli.kin.urdf import rewrite_capsules
 from paci_cli.robots import GripperDescription, RobotDescription
 
@@ -50,16 +51,14 @@ class RobotModel:
         self.description = description
         self.name = description.name
         urdf_path = description.path(description.urdf)
-        try:
-            urdf_text = urdf_path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise RobotModelError(f"cannot read URDF {urdf_path}: {exc.strerror}") from None
+        urdf_text = read_robot_file(urdf_path)
         xml, capsules = rewrite_capsules(urdf_text, str(urdf_path))
         try:
             self.model = pin.buildModelFromXML(xml)
             self.collision_model = pin.buildGeomFromUrdfString(self.model, xml, pin.COLLISION)
         except (RuntimeError, ValueError) as exc:
             raise RobotModelError(f"pinocchio cannot load {urdf_path}: {exc}") from None
+        check_model(self.model, str(urdf_path), description.tool_frame)
         if self.model.nq != self.model.nv or self.model.nq == 0:
             raise RobotModelError(
                 f"{urdf_path}: paci supports serial robots with revolute or prismatic joints only"
@@ -118,10 +117,7 @@ class RobotModel:
         if self.description.srdf is None:
             return None
         path = self.description.path(self.description.srdf)
-        try:
-            return path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise RobotModelError(f"cannot read SRDF {path}: {exc.strerror}") from None
+        return read_robot_file(path, "SRDF")
 
     def _self_collision_pairs(self, srdf_text: str | None) -> list[tuple[int, int]]:
         """Pairs of robot geometries worth checking.

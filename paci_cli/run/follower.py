@@ -124,6 +124,8 @@ class Follower:
             _, qd1, _ = self._sample(min(self._duration, self.tau + sigma0 * dt))
             low, high = self._admissible(v0, qd1, dt)
             sigma = sigma0 if low > high else min(max(target_sigma, low), high)
+            if target_sigma == 0.0 and sigma <= 1e-9:  # stopped: command exactly zero
+                sigma = 0.0
         if sigma0 > 0.0 or sigma > 0.0:
             # at a constant rate (and at the start), exactly rate·dt: at σ = 1 the robot is on
             # the plan's own samples; while the rate changes, by the old rate, which is where

@@ -1,20 +1,32 @@
 """The run directory: events.jsonl, telemetry.csv, sensed.csv and summary.json (DESIGN §5).
 
-Files grow in a hidden partial folder as the run goes (flushed every ``flush_every`` cycles)
-and move into the run directory only when the run ends, summary last, so an interrupted or
-killed run never replaces a finished one, and Ctrl-C still leaves a complete, valid run.
+Files grow in a hidden staging folder beside the run directory as the run goes (flushed every
+``flush_every`` cycles). When the run ends the summary is written there too, and the whole
+folder takes the place of the run directory with one rename (the previous run is renamed aside
+first and removed only after). So at every moment the run directory holds either the previous
+run or the new one, whole: a SIGKILL or Ctrl-C at any point never mixes two runs, and a run
+that fails (a full disk) leaves the previous one untouched and no litter (:meth:`discard`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
+import re
 import shutil
+import tempfile
 from pathlib import Path
 from typing import Any, TextIO
 
-from paci_cli.io import atomic_write_text
+from paci_cli.io import (
+    STAGING,
+    OutputError,
+    atomic_replace_dir,
+    atomic_write_text,
+    output_error,
+)
 
 COST_COLUMNS = ("stop_and_go", "reconnect", "replan", "alert", "allowed_contact")
 
@@ -25,18 +37,63 @@ def _json_value(value: Any) -> Any:
     return value
 
 
+RUN_FILES = frozenset({"summary.json", "events.jsonl", "telemetry.csv", "sensed.csv"})
+"""What a run directory holds; a folder with anything else is never replaced."""
+
+
+def _check_target(out: Path) -> None:
+    """Refuse a run directory name that is a file, or a folder that is not a run's."""
+    if out.is_symlink() or (out.exists() and not out.is_dir()):
+        raise OutputError(f"cannot write the run directory {out}: a file has that name")
+    if out.is_dir():
+        try:
+            names = {p.name for p in out.iterdir()}
+        except OSError as exc:
+            raise output_error(out, exc) from None
+        others = sorted(names - RUN_FILES)
+        if others:
+            raise OutputError(
+                f"cannot write the run directory {out}: it holds other files ({others[0]}, ...) "
+                "and a run replaces its folder whole; give a new or a run's folder"
+            )
+
+
+def _remove_orphans(out: Path) -> None:
+    """Remove staging folders of this run directory whose process no longer exists."""
+    pattern = re.compile(rf"^\.{re.escape(out.name)}\.partial-(\d+)-")
+    for candidate in out.parent.iterdir() if out.parent.is_dir() else ():
+        match = pattern.match(candidate.name)
+        if match is None or not candidate.is_dir():
+            continue
+        try:
+            os.kill(int(match.group(1)), 0)
+        except ProcessLookupError:
+            shutil.rmtree(candidate, ignore_errors=True)
+        except (PermissionError, OverflowError, ValueError):
+            continue
+
+
 class RunRecorder:
     """Writes the run directory incrementally and atomically."""
 
     def __init__(self, out: Path, joint_names: list[str], flush_every: int = 500) -> None:
         self.out = out
-        out.mkdir(parents=True, exist_ok=True)
-        self.partial = out / f".partial-{os.getpid()}"
-        if self.partial.exists():
-            shutil.rmtree(self.partial)
-        self.partial.mkdir()
-        self.events: TextIO = (self.partial / "events.jsonl").open("w", encoding="utf-8")
-        self.telemetry: TextIO = (self.partial / "telemetry.csv").open("w", encoding="utf-8")
+        if "\x00" in str(out):
+            raise OutputError(f"cannot write {out!r}: the name contains a NUL byte")
+        _check_target(out)
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            _remove_orphans(out)
+            prefix = f".{out.name}.partial-{os.getpid()}-"
+            self.partial = Path(tempfile.mkdtemp(prefix=prefix, dir=out.parent))
+            STAGING.add(self.partial)
+            self.events: TextIO = (self.partial / "events.jsonl").open("w", encoding="utf-8")
+            self.telemetry: TextIO = (self.partial / "telemetry.csv").open("w", encoding="utf-8")
+            self.sensed: TextIO = (self.partial / "sensed.csv").open("w", encoding="utf-8")
+        except OSError as exc:
+            self.discard()
+            raise output_error(out, exc) from None
+        self.finished = False
         columns = [
             "time",
             "segment",
@@ -48,7 +105,6 @@ class RunRecorder:
             *(f"q{i + 1}" for i in range(len(joint_names))),
         ]
         self.telemetry.write(",".join(columns) + "\n")
-        self.sensed: TextIO = (self.partial / "sensed.csv").open("w", encoding="utf-8")
         self.sensed.write("time,part,x1,y1,z1,x2,y2,z2,radius\n")
         self.flush_every = flush_every
         self.cycles = 0
@@ -104,20 +160,48 @@ class RunRecorder:
             )
 
     def flush(self) -> None:
-        """Write the buffered rows and events to the partial files."""
-        self.telemetry.write("".join(self._rows))
-        self._rows.clear()
-        self.telemetry.flush()
-        self.events.flush()
-        self.sensed.flush()
+        """Write the buffered rows and events to the partial files.
+
+        Raises:
+            OutputError: the disk is full or the folder went away (a sentence, exit 1).
+        """
+        try:
+            self.telemetry.write("".join(self._rows))
+            self._rows.clear()
+            self.telemetry.flush()
+            self.events.flush()
+            self.sensed.flush()
+        except OSError as exc:
+            raise output_error(self.out, exc) from None
 
     def finish(self, summary: dict[str, Any]) -> None:
-        """Close the files, move them into the run directory, write the summary last."""
-        self.flush()
-        self.events.close()
-        self.telemetry.close()
-        self.sensed.close()
-        for name in ("events.jsonl", "telemetry.csv", "sensed.csv"):
-            os.replace(self.partial / name, self.out / name)
-        self.partial.rmdir()
-        atomic_write_text(self.out / "summary.json", json.dumps(summary, indent=2) + "\n")
+        """Close the files, write the summary, put the whole folder in place with one rename.
+
+        Raises:
+            OutputError: a write or the rename failed; the previous run directory is unchanged.
+        """
+        try:
+            self.flush()
+            for handle in (self.events, self.telemetry, self.sensed):
+                handle.close()
+            atomic_write_text(self.partial / "summary.json", json.dumps(summary, indent=2) + "\n")
+            atomic_replace_dir(self.partial, self.out)
+            self.finished = True
+            STAGING.discard(self.partial)
+        except OSError as exc:
+            raise output_error(self.out, exc) from None
+        finally:
+            if not self.finished:
+                self.discard()
+
+    def discard(self) -> None:
+        """Drop an unfinished run: close and remove the staging folder (the run dir is kept)."""
+        for name in ("events", "telemetry", "sensed"):
+            handle = getattr(self, name, None)
+            if handle is not None:
+                with contextlib.suppress(OSError):
+                    handle.close()
+        partial = getattr(self, "partial", None)
+        if partial is not None and not getattr(self, "finished", False):
+            shutil.rmtree(partial, ignore_errors=True)
+        STAGING.discard(partial)

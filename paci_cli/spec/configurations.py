@@ -179,7 +179,7 @@ class ConfigurationResolver:
         home_ok = self.check_joints(home_loc, home, "robot.home")
         if home_ok:
             self.check_free(home_loc, home, "robot.home")
-        current = home
+        current = home if home_ok else self.robot.home
         out: list[SegmentConfigurations | None] = []
         for i, segment in enumerate(task.segments):
             plan_loc: Loc = ("segments", i, "plan")

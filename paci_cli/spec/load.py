@@ -90,12 +90,14 @@ def _merge_segments(parent: Any, child: Any) -> Any:
     out = LocList(child.mark)
     index: dict[Any, int] = {}
     for item, mark in zip(parent, parent.item_marks, strict=True):
-        if isinstance(item, LocDict) and "id" in item:
+        if isinstance(item, LocDict) and isinstance(item.get("id"), str):
             index[item["id"]] = len(out)
         out.append(item)
         out.item_marks.append(mark)
     for item, mark in zip(child, child.item_marks, strict=True):
         key = item.get("id") if isinstance(item, LocDict) else None
+        if not isinstance(key, str):  # not an id (the schema check reports it)
+            key = None
         if key is not None and key in index:
             base = out[index[key]]
             merged = LocDict(item.mark)
@@ -173,12 +175,18 @@ def load_task_data(
     if parent_name is None:
         return data, [(display, path)]
     mark = data.value_marks["extends"]
-    if not isinstance(parent_name, str) or not parent_name:
+    if not isinstance(parent_name, str) or not parent_name or "\x00" in parent_name:
         raise TaskFileError(
             "bad extends",
             [Diagnostic(display, mark.line, mark.col, "type", "extends: expected a file path")],
         )
-    parent_path = (path.parent / parent_name).resolve()
+    try:
+        parent_path = (path.parent / parent_name).resolve()
+    except (OSError, RuntimeError) as exc:  # a symlink loop, a name too long
+        raise TaskFileError(
+            "bad extends",
+            [Diagnostic(display, mark.line, mark.col, "file-not-found", f"extends: {exc}")],
+        ) from None
     parent_display = os.path.normpath(os.path.join(os.path.dirname(display), parent_name))
     stack = (*_stack, path.resolve())
     if parent_path in stack or len(stack) > MAX_EXTENDS_DEPTH:
@@ -192,6 +200,20 @@ def load_task_data(
                     "extends-cycle",
                     f"'{parent_name}' extends back to this file (a cycle)",
                     "a task file may extend another, never itself through a chain",
+                )
+            ],
+        )
+    if parent_path.exists() and not parent_path.is_file():
+        raise TaskFileError(
+            "bad parent",
+            [
+                Diagnostic(
+                    display,
+                    mark.line,
+                    mark.col,
+                    "file-not-found",
+                    f"extends: '{parent_name}' is not a regular file",
+                    "name another task file",
                 )
             ],
         )

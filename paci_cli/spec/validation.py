@@ -49,6 +49,7 @@ def check_task(
         if kinematics:
             from paci_cli.kin.robot import load_robot
             from paci_cli.spec.configurations import resolve_configurations
+            from paci_cli.spec.safety import check_stopping_distances
 
             try:
                 robot = load_robot(description)
@@ -57,5 +58,7 @@ def check_task(
             else:
                 home, segments, found = resolve_configurations(loaded, robot)
                 problems += found
+                if not any(p.severity == "error" for p in problems):  # a sound task only
+                    problems += check_stopping_distances(loaded, robot, segments)
                 resolution = Resolution(description, robot, home, segments)
     return sort_diagnostics(problems), resolution

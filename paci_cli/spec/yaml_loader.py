@@ -16,6 +16,7 @@ from typing import Any
 import yaml
 
 from paci_cli.errors import Diagnostic
+from paci_cli.io import InputError, read_bytes_bounded
 
 MAX_FILE_BYTES = 1 << 20
 """Largest task file paci reads [bytes]."""
@@ -33,6 +34,8 @@ _SCALAR_TAGS = {
     "tag:yaml.org,2002:bool",
     "tag:yaml.org,2002:null",
 }
+_MAX_DIGITS = 4300
+"""Python converts integers of at most this many digits from text."""
 _TIMESTAMP = "tag:yaml.org,2002:timestamp"
 _MAP = "tag:yaml.org,2002:map"
 _SEQ = "tag:yaml.org,2002:seq"
@@ -133,7 +136,19 @@ class _Builder:
 
     def scalar(self, node: yaml.ScalarNode) -> Any:
         if node.tag in _SCALAR_TAGS:
-            return self.loader.construct_object(node)
+            try:
+                return self.loader.construct_object(node)
+            except (ValueError, TypeError, KeyError, OverflowError, yaml.YAMLError):
+                kind = node.tag.rsplit(":", 1)[-1]
+                shown = node.value if len(node.value) <= 40 else node.value[:40] + "..."
+                self.problem(
+                    node,
+                    "value",
+                    f"{shown!r} is not a valid {kind}",
+                    "write the value plainly (no YAML tag), e.g. 0.05; integers have at most "
+                    f"{_MAX_DIGITS} digits",
+                )
+                return None
         if node.tag == _TIMESTAMP:
             return node.value  # a date written bare stays the text the user wrote
         self.problem(
@@ -232,44 +247,25 @@ def parse_yaml_text(text: str, file: str) -> Any:
 
 
 def read_text_file(path: Path, display: str, max_bytes: int = MAX_FILE_BYTES) -> str:
-    """Read a UTF-8 text file with a size bound.
+    """Read a UTF-8 text file (a leading BOM is dropped) with a size bound.
 
     Raises:
-        YamlLoadError: the file is missing, too large or not UTF-8.
+        YamlLoadError: the file is missing, not a regular file, too large or not UTF-8.
     """
     try:
-        size = path.stat().st_size
-    except FileNotFoundError:
-        raise YamlLoadError(
-            [Diagnostic(display, 0, 0, "file-not-found", f"no such file: {display}")]
-        ) from None
-    except OSError as exc:
-        raise YamlLoadError(
-            [Diagnostic(display, 0, 0, "file-not-found", f"cannot read {display}: {exc.strerror}")]
-        ) from None
-    if path.is_dir():
-        raise YamlLoadError(
-            [Diagnostic(display, 0, 0, "file-not-found", f"{display} is a directory, not a file")]
+        raw = read_bytes_bounded(path, max_bytes)
+    except InputError as exc:
+        message = (
+            f"no such file: {display}" if exc.reason == "no such file" else f"{display}: {exc}"
         )
-    if size > max_bytes:
-        raise YamlLoadError(
-            [
-                Diagnostic(
-                    display,
-                    0,
-                    0,
-                    "file-too-large",
-                    f"the file has {size} bytes; paci reads at most {max_bytes}",
-                )
-            ]
-        )
-    raw = path.read_bytes()
+        raise YamlLoadError([Diagnostic(display, 0, 0, exc.code, message)]) from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
+        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
         raise YamlLoadError(
-            [Diagnostic(display, line, 1, "encoding", "the file is not valid UTF-8 text")]
+            [Diagnostic(display, line, col, "encoding", "the file is not valid UTF-8 text")]
         ) from None
     if "\x00" in text:
         line = text[: text.index("\x00")].count("\n") + 1

@@ -15,7 +15,7 @@
 - D
 - 0 0 0.10            #   offset [m]
 - RRTConnect
-- "1"                 #   velocity scale
+- "0.5"               #   velocity scale (half: it stops within t - emergency)
 - "1"                 #   acceleration scale
 - limited_time_stop
 - ""                  #   no cost overrides

@@ -8,6 +8,7 @@ import pytest
 
 from paci_cli.api import send_to_edo
 from paci_cli.backends.edo import EdoError, EdoOptions
+from paci_cli.errors import PlanFileError
 from paci_cli.plan.io import write_plan
 from tests.edo.emulator import Emulator
 from tests.run.helpers import example_plan, example_plan_file
@@ -153,12 +154,9 @@ def test_targets_beyond_the_limits_are_refused_before_anything_is_sent(plan_file
     bad.segments[0].trajectory.q[-1][1] = 2.0  # 114.6 deg on joint 2
     write_plan(bad, tmp_path / "bad.json")
     emulator = Emulator()
-    with pytest.raises(EdoError) as err:
+    with pytest.raises(PlanFileError) as err:  # a plan beyond the limits is refused when read
         _send(tmp_path / "bad.json", emulator)
-    assert (
-        "joint_2" in err.value.diagnostics[0].message
-        and "nothing was sent" in err.value.diagnostics[0].message
-    )
+    assert "joint 2 = 2.0000 rad is outside its limits" in err.value.diagnostics[0].message
     assert emulator.received == []
 
 
