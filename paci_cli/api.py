@@ -7,15 +7,19 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from paci_cli.errors import Diagnostic, TaskFileError, UserError, sort_diagnostics
+from paci_cli.errors import Diagnostic, TaskFileError, sort_diagnostics
 from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
     from paci_cli.plan.model import Plan
+    from paci_cli.run.directory import RunDirectory
+    from paci_cli.run.summary import RunSummary
+    from paci_cli.sweep.executors import Executor
+    from paci_cli.sweep.study import SweepOptions, SweepResult
 
 
 @dataclass
@@ -78,24 +82,48 @@ def task_schema() -> dict[str, Any]:
     }
 
 
-def write_schemas(folder: Path) -> list[Path]:
-    """Write the JSON Schemas of the task file and the occupancy file into ``folder``."""
+def file_schemas() -> dict[str, dict[str, Any]]:
+    """The JSON Schema of every file paci reads or writes, by file name."""
     from pydantic import TypeAdapter
 
     from paci_cli.human.occupancy import VolumeFile
+    from paci_cli.plan.model import Plan
+    from paci_cli.run.summary import RunSummary
+
+    draft = "https://json-schema.org/draft/2020-12/schema"
+    return {
+        "task.schema.json": task_schema(),
+        "volumes.schema.json": {
+            "$schema": draft,
+            **TypeAdapter(VolumeFile).json_schema(),
+            "title": "paci occupancy volumes",
+        },
+        "plan.schema.json": {
+            "$schema": draft,
+            **Plan.model_json_schema(),
+            "title": "paci compiled plan",
+            "description": "What paci compile writes (docs/plan-format.md).",
+        },
+        "run-summary.schema.json": {
+            "$schema": draft,
+            **RunSummary.model_json_schema(by_alias=True),
+            "title": "paci run summary",
+            "description": "summary.json of a run directory (docs/online.md).",
+        },
+    }
+
+
+def write_schemas(folder: Path) -> list[Path]:
+    """Write the JSON Schemas of paci's files (task, volumes, plan, run summary) into ``folder``."""
     from paci_cli.io import atomic_write_text
 
     folder.mkdir(parents=True, exist_ok=True)
-    target = folder / "task.schema.json"
-    atomic_write_text(target, json.dumps(task_schema(), indent=2, sort_keys=True) + "\n")
-    volumes = {
-        "$schema": "https://json-schema.org/draft/2020-12/schema",
-        **TypeAdapter(VolumeFile).json_schema(),
-        "title": "paci occupancy volumes",
-    }
-    other = folder / "volumes.schema.json"
-    atomic_write_text(other, json.dumps(volumes, indent=2, sort_keys=True) + "\n")
-    return [target, other]
+    written = []
+    for name, schema in file_schemas().items():
+        target = folder / name
+        atomic_write_text(target, json.dumps(schema, indent=2, sort_keys=True) + "\n")
+        written.append(target)
+    return written
 
 
 @dataclass(frozen=True)
@@ -169,32 +197,22 @@ def read_plan(path: Path, display: str | None = None) -> Plan:
 
 def robot_for_plan(plan: Plan, display: str) -> Any:
     """Load the robot a plan was compiled for; refuse it if the model changed since."""
-    from paci_cli.errors import RobotModelError
-    from paci_cli.kin.robot import load_robot
-    from paci_cli.plan.checks import check_against_robot
-    from paci_cli.plan.io import check_robot
-    from paci_cli.robots import RobotDescription
+    from paci_cli.plan.robot import robot_for_plan as _robot
 
-    try:
-        robot = load_robot(RobotDescription.model_validate(plan.robot.description))
-    except RobotModelError as exc:
-        from paci_cli.errors import PlanFileError
-
-        raise PlanFileError(str(exc), [Diagnostic(display, 0, 0, "plan-file", str(exc))]) from None
-    check_robot(plan, robot.name, robot.sha256, display)
-    check_against_robot(plan, robot, display)
-    return robot
+    return _robot(plan, display)
 
 
 def run_plan_files(
     plan_path: Path,
-    trace_path: Path,
+    trace_path: Path | None,
     out: Path | None,
     options: Any = None,
     sensor_options: Any = None,
     on_cycle: Any = None,
 ) -> Any:
     """Run a plan file against a trace file; write the run directory ``out`` when given.
+
+    Without a trace (``trace_path`` ``None``) the cell is empty: no person is sensed.
 
     Returns:
         The :class:`paci_cli.run.loop.RunResult`.
@@ -209,7 +227,12 @@ def run_plan_files(
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
-    trace = load_trace(trace_path, str(trace_path))
+    if trace_path is None:
+        from paci_cli.human.trace import HumanTrace
+
+        trace = HumanTrace(parts={}, events=[], duration=0.0, source="")
+    else:
+        trace = load_trace(trace_path, str(trace_path))
     recorder = RunRecorder(out, robot.joint_names) if out is not None else None
     try:
         return simulate(
@@ -218,6 +241,27 @@ def run_plan_files(
     finally:
         if recorder is not None:
             recorder.discard()  # a run that failed leaves no staging folder behind
+
+
+def read_run_summary(folder: Path) -> RunSummary:
+    """The summary of a run directory, checked (see :mod:`paci_cli.run.directory`)."""
+    from paci_cli.run.directory import read_summary
+
+    if not folder.is_dir():
+        from paci_cli.errors import UserError
+
+        raise UserError(
+            f"not a run directory: {folder}",
+            [Diagnostic(str(folder), 0, 0, "run-dir", f"no such folder: {folder}")],
+        )
+    return read_summary(folder)
+
+
+def read_run(folder: Path) -> RunDirectory:
+    """A run directory read back and checked: summary, events, telemetry."""
+    from paci_cli.run.directory import read_run_directory
+
+    return read_run_directory(folder)
 
 
 def synthesize_trace(plan_path: Path, out: Path, obstruction: Any = None, **settings: Any) -> int:
@@ -232,159 +276,27 @@ def synthesize_trace(plan_path: Path, out: Path, obstruction: Any = None, **sett
     return len(rows)
 
 
-@dataclass
-class SweepResult:
-    """The outcome of a sweep: the summary per grid point and the files written."""
-
-    summary: list[dict[str, Any]]
-    files: list[Path]
-    executed: int
-    skipped: int
-    separation: dict[str, float]
-
-
 def run_sweep(
     plan_path: Path,
-    segments: list[str],
-    grid: list[str],
     out: Path,
-    repeats: int = 20,
-    seed: int = 0,
-    human: Path | None = None,
-    obstruction: Any = None,
-    resume: bool = False,
-    executor: Any = None,
-    sensor_rate: float = 5.0,
-    sensor_noise: float = 0.01,
-    sensor_latency: float = 0.0,
-    rate: float = 100.0,
-    confirm_after: float = 2.0,
-    separation: Any = None,
+    options: SweepOptions,
+    executor: Executor | None = None,
     on_row: Callable[[dict[str, Any], int, int], None] | None = None,
 ) -> SweepResult:
-    """Run a parameter study (see :mod:`paci_cli.sweep`) and write results, summary, plot.
+    """Run a parameter study (see :mod:`paci_cli.sweep.study`); write results, summary, plot.
 
-    Rows are appended to ``out/results.csv`` as executions finish; with ``resume`` finished
-    (point, repeat) pairs are skipped. Interrupted (KeyboardInterrupt), it keeps every finished
-    row, writes the summary of what is done, and re-raises.
+    Rows are appended to ``out/results.csv`` as executions finish; with ``options.resume``
+    the finished executions of the same sweep are kept (another sweep's folder is refused).
+    Interrupted (KeyboardInterrupt), it keeps every finished row, writes the summary of what is
+    done, and re-raises.
 
     Raises:
-        UserError: bad grid, segments, or a grid point with d <= 0.
+        UserError: bad grid, segments, human, resume folder, or a grid point a task file would
+            refuse.
     """
-    from paci_cli.sweep.execution import (
-        ROW_COLUMNS,
-        Job,
-        Scenario,
-        at_point,
-        job_seed,
-        subplan,
-        tcp_speed_profile,
-    )
-    from paci_cli.sweep.executors import InProcess
-    from paci_cli.sweep.grid import Grid, distances_of, parse_axis
-    from paci_cli.sweep.plot import plot_sweep
-    from paci_cli.sweep.results import ResultsFile, read_rows, summarize, write_summary
-    from paci_cli.sweep.separation import SeparationParameters, protective_distance
+    from paci_cli.sweep.study import run_study
 
-    if repeats < 1:
-        raise UserError(
-            "repeats", [Diagnostic("--repeats", 0, 0, "sweep-grid", "--repeats must be >= 1")]
-        )
-    plan = read_plan(plan_path, str(plan_path))
-    robot = robot_for_plan(plan, str(plan_path))
-    part = subplan(plan, tuple(segments))
-    axes = Grid([parse_axis(g) for g in grid])
-    points = axes.points()
-    for values in points:
-        at_point(part, values)  # refuses d <= 0 before anything runs
-    used = {c for s in part.segments for c in s.behavior.controllers}
-    for name in axes.names:
-        if name.startswith("costs.") and name.split(".")[1] not in used:
-            raise UserError(
-                f"no controller {name.split('.')[1]!r}",
-                [
-                    Diagnostic(
-                        "--grid",
-                        0,
-                        0,
-                        "sweep-grid",
-                        f"--grid {name}: no swept segment's behaviour uses controller "
-                        f"{name.split('.')[1]!r}",
-                        "controllers here: " + ", ".join(sorted(used)),
-                    )
-                ],
-            )
-    speed, stop_time = tcp_speed_profile(part, robot)
-    sp = protective_distance(
-        separation or SeparationParameters(),
-        speed,
-        stop_time,
-        sensor_rate,
-        sensor_latency,
-        sensor_noise,
-        rate,
-    )
-    b = part.segments[0].behavior
-    base = {
-        "reaction": b.reaction_distance,
-        "inflation": b.inflation_radius,
-        "emergency": b.emergency_distance,
-        "alert": b.alert_distance,
-    }
-    extra = {}
-    for index, values in enumerate(points):
-        t = distances_of(values, base)["reaction"]
-        extra[index] = {"t": round(t, 6), "s_p": round(sp.total, 4), "below_sp": t < sp.total}
-    scenario = Scenario(
-        plan=str(plan_path.resolve()),
-        segments=tuple(segments),
-        trace=str(human.resolve()) if human is not None else None,
-        obstruction=obstruction,
-        sensor_rate=sensor_rate,
-        sensor_noise=sensor_noise,
-        sensor_latency=sensor_latency,
-        rate=rate,
-        confirm_after=confirm_after,
-    )
-    out.mkdir(parents=True, exist_ok=True)
-    columns = ["point", "repeat", "seed", *axes.names, *ROW_COLUMNS[3:]]
-    results = ResultsFile(out / "results.csv", columns, resume)
-    jobs = [
-        Job(scenario, index, values, repeat, job_seed(seed, index, repeat))
-        for index, values in enumerate(points)
-        for repeat in range(repeats)
-        if (index, repeat) not in results.done
-    ]
-    skipped = len(points) * repeats - len(jobs)
-    total = len(jobs)
-    count = [0]
-
-    def record(row: dict[str, Any]) -> None:
-        results.append(row)
-        count[0] += 1
-        if on_row is not None:
-            on_row(row, count[0], total)
-
-    def finish() -> tuple[list[dict[str, Any]], list[Path]]:
-        """Summary and plot of every row finished so far."""
-        results.close()
-        summary = summarize(read_rows(out / "results.csv"), axes.names, extra)
-        write_summary(out / "summary.csv", summary)
-        files = [out / "results.csv", out / "summary.csv"]
-        if summary:
-            files += plot_sweep(
-                summary, out / "execution_time", f"{plan.task.name}: {', '.join(segments)}"
-            )
-        return summary, files
-
-    try:
-        (executor or InProcess()).run(jobs, record)
-    except KeyboardInterrupt:
-        finish()
-        raise
-    summary, files = finish()
-    terms = {"s_p": sp.total, **asdict(sp)}
-    return SweepResult(summary, files, count[0], skipped, terms)
+    return run_study(plan_path, out, options, executor, on_row)
 
 
 def make_report(
@@ -403,6 +315,8 @@ def make_report(
     if len(set(names)) != len(names):  # runs of the same folder name in different places
         for k, d in enumerate(data):
             d.name = f"{k + 1}-{d.name}"
+    if segment is not None:
+        figures.check_segment(data, segment)  # before anything is written
     out.mkdir(parents=True, exist_ok=True)
     images = [figures.cumulative_time(data, out / "cumulative_time.png")]
     chosen = segment or figures.busiest_segment(data)
@@ -418,7 +332,7 @@ def make_report(
         robot = robot_for_plan(plan, str(plan_path))
         for d in data:
             replays.append(replay_html(d, plan, robot, out / f"replay_{d.name}.html"))
-    page = index_html(data, images, replays, out / "index.html")
+    page = index_html(data, images, replays, out / "index.html", chosen)
     return [*images, *replays, page]
 
 
@@ -535,82 +449,14 @@ def send_to_edo(
 def check_hov(
     plan_path: Path, segment: str, traces: list[Path], confirm_after: float = 2.0, seed: int = 0
 ) -> list[dict[str, Any]]:
-    """Run every candidate of an occupancy segment against traces; compare with the prediction.
+    """Simulate every candidate of an occupancy segment against held-out traces.
 
-    Each feasible candidate's trajectory replaces the segment's in the plan, the whole plan
-    runs against every trace (traces not used to build the volumes), and the segment's mean
-    simulated duration is set against the candidate's expected time T + π D.
-
-    Returns:
-        One row per candidate: threshold, predicted, simulated mean, error, chosen, best.
+    See :func:`paci_cli.run.occupancy_check.check_candidates`.
     """
-    from paci_cli.backends.sim import SimBackend
-    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
     from paci_cli.human.trace import load_trace
-    from paci_cli.run.loop import RunOptions, run_plan
+    from paci_cli.run.occupancy_check import check_candidates
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
-    target = next((s for s in plan.segments if s.id == segment), None)
-    if target is None or not target.candidates:
-        raise UserError(
-            f"no occupancy segment {segment!r}",
-            [
-                Diagnostic(
-                    str(plan_path),
-                    0,
-                    0,
-                    "run-option",
-                    f"the plan has no human_occupancy_volumes segment {segment!r}",
-                )
-            ],
-        )
     loaded = [load_trace(t, str(t)) for t in traces]
-    rows = []
-    for candidate in target.candidates:
-        if not candidate.feasible or candidate.trajectory is None:
-            continue
-        swapped = plan.model_copy(
-            update={
-                "segments": [
-                    s.model_copy(
-                        update={
-                            "trajectory": candidate.trajectory,
-                            "nominal_duration": candidate.duration,
-                        }
-                    )
-                    if s.id == segment
-                    else s
-                    for s in plan.segments
-                ]
-            }
-        )
-        durations = []
-        for k, trace in enumerate(loaded):
-            result = run_plan(
-                swapped,
-                robot,
-                EmulatedSensor(trace, SensorOptions(seed=seed + k)),
-                trace.estops(),
-                trace.confirms(),
-                SimBackend(),
-                RunOptions(seed=seed + k, confirm_after=confirm_after),
-            )
-            durations += [s["duration"] for s in result.summary["segments"] if s["id"] == segment]
-        simulated = sum(durations) / len(durations) if durations else float("nan")
-        rows.append(
-            {
-                "threshold": candidate.threshold,
-                "predicted": candidate.expected,
-                "nominal": candidate.duration,
-                "simulated": round(simulated, 4),
-                "error": round(abs(candidate.expected - simulated) / simulated, 4)
-                if durations
-                else None,
-                "chosen": candidate.chosen,
-            }
-        )
-    best = min(rows, key=lambda r: float(r["simulated"] or 0.0)) if rows else None
-    for row in rows:
-        row["best"] = row is best
-    return rows
+    return check_candidates(plan, robot, segment, loaded, confirm_after, seed, str(plan_path))

@@ -52,7 +52,8 @@ CODES: dict[str, str] = {
     "plan-invalid": "a plan that breaks the robot's limits or safety distances, or is inconsistent",
     "too-large": "an input that asks for more work or memory than paci allows",
     "stale-plan": "the task file changed after the plan was compiled from it",
-    "no-path": "the planner found no collision-free path within its time budget",
+    "no-path": "the planner found no collision-free path within its budget of validity checks",
+    "planner-guard": "a planner ran into its wall-clock guard (planning_time) before its budget",
     "line-unreachable": "a straight tool line leaves the reachable space or jumps IK branches",
     "line-collision": "a straight tool line collides",
     "retime": "no time parameterisation within the limits was found",
@@ -64,8 +65,12 @@ CODES: dict[str, str] = {
     "trace-event": "an unknown trace event",
     "trace-part": "a body part that first appears after the trace's first time stamp",
     "run-option": "a run option that does not fit the plan (segment, behaviour, rate)",
+    "run-dir": "a run directory that is missing, unreadable or inconsistent",
     "edo": "the e.DO refused, failed or did not answer a command (the stream stopped)",
     "sweep-grid": "a sweep grid, segment choice or grid point that cannot be run (d = t - R <= 0)",
+    "sweep-resume": "`sweep --resume` on a folder made by another sweep (grid, seed, plan, ...)",
+    "sweep-results": "a sweep's results.csv that is damaged or holds rows of another sweep",
+    "angle-units": "angles that look written in the other unit (radians in a degrees file)",
 }
 
 

@@ -18,8 +18,8 @@ if TYPE_CHECKING:
 def _console(console: Console | None) -> Console:
     if console is not None:
         return console
-    console = Console()
-    return console if console.is_terminal else Console(width=120)
+    console = Console(markup=False)  # "[m]" in a header or a name is text, not a style
+    return console if console.is_terminal else Console(width=120, markup=False)
 
 
 def _target_text(target: object) -> str:
@@ -91,139 +91,39 @@ def print_plan_table(plan: Plan, console: Console | None = None) -> None:
     console.print(table)
 
 
-def print_run_table(summary: dict[str, object], console: Console | None = None) -> None:
-    """One row per executed segment: behaviour, duration vs nominal, stops, switches."""
-    console = _console(console)
-    table = Table(title=f"run: {summary['status']}", title_justify="left")
-    for column in (
-        "id",
-        "behavior",
-        "start",
-        "duration",
-        "nominal",
-        "stops",
-        "switches",
-        "min sep",
-    ):
-        table.add_column(
-            column, justify="left" if column in ("id", "behavior", "switches") else "right"
-        )
-    for s in summary["segments"]:  # type: ignore[attr-defined]
-        switches = ", ".join(f"{w['from']}→{w['to']} @{w['time']:.2f}" for w in s["switches"])
-        sep = "-" if s["min_separation"] is None else f"{s['min_separation']:.3f}"
-        table.add_row(
-            s["id"],
-            s["behavior"],
-            f"{s['start']:.2f}",
-            f"{s['duration']:.2f}",
-            f"{s['nominal_duration']:.2f}",
-            str(s["stops"]),
-            switches,
-            sep,
-        )
-    console.print(table)
-
-
-def print_comparison(
-    runs: list[tuple[str, dict[str, object]]], console: Console | None = None
-) -> None:
-    """Cumulative end time per segment for several runs, then each run's stop decisions."""
-    console = _console(console)
-    table = Table(title="cumulative execution time per segment [s]", title_justify="left")
-    table.add_column("#", justify="right")
-    table.add_column("segment")
-    for name, _ in runs:
-        table.add_column(name, justify="right")
-    rows: dict[str, list[str]] = {}
-    order: list[str] = []
-    for k, (_, summary) in enumerate(runs):
-        for s in summary["segments"]:  # type: ignore[attr-defined]
-            if s["id"] not in rows:
-                rows[s["id"]] = [""] * len(runs)
-                order.append(s["id"])
-            rows[s["id"]][k] = f"{s['end']:.2f}"
-    for i, segment in enumerate(order, start=1):
-        table.add_row(str(i), segment, *rows[segment])
-    table.add_row("", "status", *(str(summary["status"]) for _, summary in runs))
-    console.print(table)
-    for name, summary in runs:
-        for s in summary["segments"]:  # type: ignore[attr-defined]
-            if not s["stops"] and not s["switches"]:
-                continue
-            switches = (
-                "; ".join(f"{w['from']} → {w['to']} at {w['time']:.2f} s" for w in s["switches"])
-                or "no switch"
-            )
-            console.print(
-                f"{name}: {s['id']} ({s['behavior']}): {s['duration']:.2f} s "
-                f"(nominal {s['nominal_duration']:.2f} s), {s['stops']} stop(s), "
-                f"stopped {s['stopped_time']:.2f} s, {switches}"
-            )
-
-
-class LiveRunView:
-    """A terminal view of a running run: segment, controller, separation, costs (10 Hz)."""
-
-    def __init__(self, console: Console) -> None:
-        from rich.live import Live
-
-        self.live = Live(console=console, transient=True, refresh_per_second=10)
-        self.last = 0.0
-
-    def __enter__(self) -> LiveRunView:
-        self.live.__enter__()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.live.__exit__(None, None, None)
-
-    def update(self, t: float, segment: object, distance: float) -> None:
-        """Redraw at most every 0.1 s of wall time."""
-        import math
-        import time
-
-        now = time.perf_counter()
-        if now - self.last < 0.1:
-            return
-        self.last = now
-        seg = segment  # a paci_cli.run.segment.SegmentRun
-        costs = ", ".join(f"{k} {v:.2f}" for k, v in seg.costs.items())  # type: ignore[attr-defined]
-        sep = "-" if math.isinf(distance) else f"{distance:.3f} m"
-        self.live.update(
-            f"t {t:7.2f} s  segment {seg.segment.id}  controller {seg.active_name}  "  # type: ignore[attr-defined]
-            f"separation {sep}  costs: {costs}"
-        )
-
-
 def print_sweep_table(summary: list[dict[str, object]], console: Console | None = None) -> None:
-    """One row per grid point: parameters, executions, mean ± 95 % interval, the S_p flag."""
+    """One row per grid point: parameters, t - S_p, executions by status, mean ± interval."""
     console = _console(console)
     if not summary:
         console.print("no executions")
         return
-    fixed = {
-        "point",
-        "executions",
-        "completed",
-        "mean_time",
-        "std_time",
-        "ci95_low",
-        "ci95_high",
-        "t",
-        "s_p",
-        "below_sp",
-    }
-    params = [k for k in summary[0] if k not in fixed]
-    table = Table(title="execution time per grid point [s]", title_justify="left")
-    for column in (*params, "t", "done", "mean", "95 % interval", "t < S_p"):
+    from paci_cli.sweep.stats import MIN_COMPLETED
+
+    params = [k for k in summary[0] if k not in ("point", "t") and k != "executions"]
+    params = params[: params.index("completed")] if "completed" in params else []
+    table = Table(
+        title="execution time of completed executions per grid point [s]", title_justify="left"
+    )
+    headers = (*params, "t", "t − S_p", "ok/fail-safe/other", "mean", "95 % interval")
+    for column in (*headers, "stop sep.", "stopped", "detour"):
         table.add_column(column, justify="right")
+
+    def number(value: object, fmt: str) -> str:
+        x = float(str(value))
+        return "–" if x != x else format(x, fmt)
+
     for row in summary:
+        few = str(row["few"]) == "True"
+        interval = f"{number(row['ci95_low'], '.2f')}–{number(row['ci95_high'], '.2f')}"
         table.add_row(
-            *(f"{row[p]:g}" for p in params),
-            f"{row['t']:g}",
-            f"{row['completed']}/{row['executions']}",
-            f"{row['mean_time']:.2f}",
-            f"{row['ci95_low']:.2f}-{row['ci95_high']:.2f}",
-            "yes" if row["below_sp"] else "",
+            *(f"{float(str(row[p])):g}" for p in params),
+            f"{float(str(row['t'])):g}",
+            number(row["t_minus_s_p"], "+.3f"),
+            f"{row['completed']}/{row['failsafe']}/{row['other']}",
+            number(row["mean_time"], ".2f"),
+            f"few (<{MIN_COMPLETED})" if few else interval,
+            number(row["mean_first_stop_separation"], ".3f"),
+            number(row["mean_stopped_time"], ".2f"),
+            number(row["mean_detour_time"], ".2f"),
         )
     console.print(table)

@@ -61,6 +61,16 @@ def _write(path: Path, text: str | bytes) -> Path:
     return path
 
 
+def _run_problems(outcome: Outcome, names: list[str], run: Path) -> list[str]:
+    """The oracle for ``paci run``: exit 1 is also a run that ended stalled or timed out."""
+    summary = run / "summary.json"
+    if outcome.exit_code == 1 and outcome.exception is None and summary.is_file():
+        status = json.loads(summary.read_text(encoding="utf-8")).get("status")
+        if status in ("stalled", "timeout") and "internal error" not in outcome.output:
+            return []
+    return problems(outcome, names, allowed=(0, 1, 4))
+
+
 def _mutate_text(text: str, rng: random.Random) -> str | bytes:
     if rng.random() < 0.2:
         return mutators.byte_mutate(text.encode(), rng)
@@ -120,7 +130,7 @@ def test_plan_files_resealed_or_damaged(small_plan: dict[str, object], tmp_path:
         if shown.exit_code == 0:
             args = ["run", str(plan), "--human", str(trace), "--out", str(folder / "run")]
             ran = invoke([*args, "--max-time", "8", "--confirm-after", "0.5", "--quiet"])
-            found.append((ran, problems(ran, names, allowed=(0, 1, 4))))
+            found.append((ran, _run_problems(ran, names, folder / "run")))
         return found
 
     _fuzz(examples(60), tmp_path, case)
@@ -140,7 +150,7 @@ def test_traces(small_plan: dict[str, object], tmp_path: Path) -> None:
         run = ["run", str(plan), "--human", str(trace), "--out", str(folder / "run")]
         ran = invoke([*run, "--max-time", "8", "--confirm-after", "0.5", "--quiet"])
         built = invoke(["hov", "build", str(trace), "-o", str(folder / "v.yaml")])
-        return [(ran, problems(ran, names, (0, 1, 4))), (built, problems(built, names))]
+        return [(ran, _run_problems(ran, names, folder / "run")), (built, problems(built, names))]
 
     _fuzz(examples(60), tmp_path, case)
 
