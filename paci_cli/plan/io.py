@@ -64,8 +64,14 @@ def _localized(data: dict[str, Any]) -> dict[str, Any]:
     robot = data.get("robot")
     description = robot.get("description") if isinstance(robot, dict) else None
     base = description.get("base_dir") if isinstance(description, dict) else None
-    if not isinstance(base, str) or not base.startswith(BUILTIN_PREFIX):
+    if not isinstance(base, str):
         return data
+    if not base.startswith(BUILTIN_PREFIX):
+        # a plan from before portable names: another installation's built-in robot folder
+        parts = Path(base).parts
+        if len(parts) < 3 or parts[-3:-1] != ("paci_cli", "robots") or Path(base).is_dir():
+            return data
+        base = BUILTIN_PREFIX + parts[-1]
     name = base[len(BUILTIN_PREFIX) :]
     folder = _robots_dir() / name
     if not name or "/" in name or ".." in name or not folder.is_dir():

@@ -141,3 +141,15 @@ def test_a_stale_plan_is_refused_unless_allowed(tmp_path: Path) -> None:
     assert allowed.exit_code == 0, allowed.output
     task.unlink()  # the task file is gone: nothing to compare with
     assert runner.invoke(app, [*args, "--confirm-after", "0.5"]).exit_code == 0
+
+
+def test_a_plan_naming_another_installations_robot_folder_still_loads(
+    plan_data: dict[str, Any], tmp_path: Path
+) -> None:
+    def elsewhere(d: dict[str, Any]) -> None:
+        d["robot"]["description"]["base_dir"] = "/opt/other-site/lib/paci_cli/robots/edo"
+
+    path = _resealed(plan_data, elsewhere, tmp_path / "old.json")
+    plan = read_plan(path)
+    assert Path(plan.robot.description["base_dir"]) == ROBOTS_DIR.resolve() / "edo"  # type: ignore[arg-type]
+    assert robot_for_plan(plan, str(path)).name == "edo"
