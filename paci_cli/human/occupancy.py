@@ -22,6 +22,8 @@ from paci_cli.spec.common import StrictModel
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)]
 Seconds = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+Coordinate = Annotated[float, Field(ge=-100.0, le=100.0, allow_inf_nan=False)]
+"""A position in the robot base frame [m] (a cell is metres across, never kilometres)."""
 WORKSPACE_RADIUS = 2.0
 """Occupancy farther than this from the robot base [m] is outside any cell paci plans in."""
 MAX_BUILD_CELLS = 20_000_000
@@ -39,8 +41,8 @@ class VolumeFileError(UserError):
 class Box(StrictModel):
     """An axis-aligned box [m] with its occupancy probability and mean dwell [s]."""
 
-    min: Annotated[list[float], Field(min_length=3, max_length=3)]
-    max: Annotated[list[float], Field(min_length=3, max_length=3)]
+    min: Annotated[list[Coordinate], Field(min_length=3, max_length=3)]
+    max: Annotated[list[Coordinate], Field(min_length=3, max_length=3)]
     probability: Probability
     dwell: Seconds = 0.0
 
@@ -54,7 +56,7 @@ class VoxelGrid(StrictModel):
     version: Literal[1]
     kind: Literal["voxels"]
     voxel: Annotated[float, Field(gt=0.0, le=1.0, allow_inf_nan=False)]
-    origin: Annotated[list[float], Field(min_length=3, max_length=3)]
+    origin: Annotated[list[Coordinate], Field(min_length=3, max_length=3)]
     thresholds: Annotated[list[Probability], Field(min_length=1)]
     voxels: Annotated[
         list[Annotated[list[float], Field(min_length=5, max_length=5)]],
@@ -141,8 +143,15 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
         raise VolumeFileError(
             name, [Diagnostic(name, 1, 1, "not-a-mapping", "an occupancy file is a mapping")]
         )
+    chosen: dict[object, type[VoxelGrid] | type[BoxList]] = {"voxels": VoxelGrid, "boxes": BoxList}
+    kind = data.get("kind")
     try:
-        model = TypeAdapter(VolumeFile).validate_python(data)
+        # the model of its kind directly: errors then locate without the union's tag in between
+        model = (
+            chosen[kind].model_validate(data)
+            if isinstance(kind, str) and kind in chosen
+            else TypeAdapter(VolumeFile).validate_python(data)
+        )
     except ValidationError as exc:
         from pydantic import BaseModel
 

@@ -138,3 +138,14 @@ def test_hov_build_keeps_only_the_workspace(tmp_path: Path) -> None:
     out = tmp_path / "v.yaml"
     assert runner.invoke(app, ["hov", "build", str(path), "-o", str(out)]).exit_code == 0
     assert runner.invoke(app, ["hov", "show", str(out)]).exit_code == 0
+
+
+def test_volume_file_errors_point_at_the_field_not_the_kind(tmp_path: Path) -> None:
+    path = tmp_path / "v.yaml"
+    path.write_text(
+        "version: 1\nkind: voxels\nvoxel: 0.04\norigin: [1.0e+308, 0, 0]\n"
+        "thresholds: [0.1]\nvoxels: [[1, 1, 1, 0.5, 1]]\n"
+    )
+    result = runner.invoke(app, ["hov", "show", str(path)])
+    assert result.exit_code == 1
+    assert f"{path}:4:10: error[value]: origin[0]" in result.output
