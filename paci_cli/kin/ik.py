@@ -15,6 +15,9 @@ import pinocchio as pin
 
 from paci_cli.kin.robot import FloatArray, RobotModel
 
+MAX_TARGET_DISTANCE = 100.0
+"""Targets farther than this from the base [m] are refused at once (no arm reaches them)."""
+
 
 @dataclass(frozen=True, slots=True)
 class IkOptions:
@@ -136,6 +139,10 @@ def solve_ik(
         raise ValueError(
             f"q_ref must be {robot.nq} finite joint values [rad], got shape {q_ref.shape}"
         )
+    with np.errstate(over="ignore", invalid="ignore"):
+        far = float(np.linalg.norm(np.asarray(target.translation, dtype=float)))
+    if not far <= MAX_TARGET_DISTANCE:  # beyond any arm (or not finite): no solution
+        raise IkFailed(far, 0.0)
     analytic = _analytic(robot)
     if analytic is not None:
         exact = analytic.solve(target)

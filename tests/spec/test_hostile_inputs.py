@@ -149,3 +149,12 @@ def test_volume_file_errors_point_at_the_field_not_the_kind(tmp_path: Path) -> N
     result = runner.invoke(app, ["hov", "show", str(path)])
     assert result.exit_code == 1
     assert f"{path}:4:10: error[value]: origin[0]" in result.output
+
+
+def test_a_location_beyond_any_arm_is_unreachable_not_a_crash(tmp_path: Path) -> None:
+    text = (EXAMPLES / "customization_a.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "a.yaml"
+    path.write_text(
+        text.replace("A: {xyz: [0.30, -0.25, 0.03]", "A: {xyz: [0.30, -1.0e+308, 0.03]")
+    )
+    assert "unreachable" in [code for _, code, _ in _codes(path)]
