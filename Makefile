@@ -67,6 +67,7 @@ test: lint typecheck unit
 lint: $(STAMP)
 	$(BIN)/ruff check paci_cli tests benchmarks tools
 	$(BIN)/ruff format --check paci_cli tests benchmarks tools
+	$(BIN)/lint-imports
 
 typecheck: $(STAMP)
 	$(BIN)/mypy

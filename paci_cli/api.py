@@ -128,8 +128,11 @@ def compile_task(
         PlanningError: segments cannot be planned.
     """
     from paci_cli.compile.pipeline import CompileOptions, compile_loaded
+    from paci_cli.io import check_output_file
     from paci_cli.plan.io import seal, write_plan
 
+    if out is not None:
+        check_output_file(out)  # before any work: an output name that is a folder
     loaded = load_task(path, display if display is not None else str(path))
     plan = compile_loaded(loaded, CompileOptions(seed=seed, step=step), progress)
     if out is not None:
@@ -215,18 +218,26 @@ def run_plan_files(
     except BaseException:
         robot_backend.close()
         raise
-    recorder = RunRecorder(out, robot.joint_names) if out is not None else None
-    return run_plan(
-        plan,
-        robot,
-        EmulatedSensor(trace, sensor_options or SensorOptions()),
-        trace.estops(),
-        trace.confirms(),
-        robot_backend,
-        options,
-        recorder,
-        on_cycle,
-    )
+    try:
+        recorder = RunRecorder(out, robot.joint_names) if out is not None else None
+    except BaseException:
+        robot_backend.close()
+        raise
+    try:
+        return run_plan(
+            plan,
+            robot,
+            EmulatedSensor(trace, sensor_options or SensorOptions()),
+            trace.estops(),
+            trace.confirms(),
+            robot_backend,
+            options,
+            recorder,
+            on_cycle,
+        )
+    finally:
+        if recorder is not None:
+            recorder.discard()  # a run that failed leaves no staging folder behind
 
 
 def read_run_summary(folder: Path) -> RunSummary:

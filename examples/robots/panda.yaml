@@ -27,7 +27,7 @@ defaults:
 
 segments:
   - id: approach-A
-    plan: {technique: user_defined, goal: {location: A, offset: [0, 0, 0.12]}}
+    plan: {technique: user_defined, goal: {location: A, offset: [0, 0, 0.12]}, velocity_scale: 0.25}
     behavior: limited_time_stop
   - id: descend-A
     plan: {technique: relevant_trajectory, waypoints: [{location: A}], velocity_scale: 0.3}
@@ -48,5 +48,5 @@ segments:
     plan: {technique: tool_operation, action: open, width: 0.06}
     behavior: robot_trajectory_restrictive
   - id: retreat
-    plan: {technique: user_defined, goal: {location: B, offset: [0, 0, 0.12]}}
+    plan: {technique: user_defined, goal: {location: B, offset: [0, 0, 0.12]}, velocity_scale: 0.25}
     behavior: limited_time_stop

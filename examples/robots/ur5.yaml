@@ -28,26 +28,26 @@ defaults:
 
 segments:
   - id: approach-A
-    plan: {technique: user_defined, goal: {location: A, offset: [0, 0, 0.12]}}
+    plan: {technique: user_defined, goal: {location: A, offset: [0, 0, 0.12]}, velocity_scale: 0.25}
     behavior: limited_time_stop
   - id: descend-A
-    plan: {technique: relevant_trajectory, waypoints: [{location: A}], velocity_scale: 0.3}
+    plan: {technique: relevant_trajectory, waypoints: [{location: A}], velocity_scale: 0.2}
     behavior: robot_trajectory_restrictive
   - id: grip-A
     plan: {technique: tool_operation, action: close, width: 0.028}
     behavior: robot_trajectory_restrictive
   - id: lift-A
-    plan: {technique: relevant_trajectory, waypoints: [{location: A, offset: [0, 0, 0.12]}], velocity_scale: 0.3}
+    plan: {technique: relevant_trajectory, waypoints: [{location: A, offset: [0, 0, 0.12]}], velocity_scale: 0.2}
     behavior: robot_trajectory_restrictive
   - id: transfer-A-B
-    plan: {technique: user_defined, goal: {location: B, offset: [0, 0, 0.12]}, velocity_scale: 0.3}
+    plan: {technique: user_defined, goal: {location: B, offset: [0, 0, 0.12]}, velocity_scale: 0.2}
     behavior: limited_time_stop
   - id: descend-B
-    plan: {technique: relevant_trajectory, waypoints: [{location: B}], velocity_scale: 0.3}
+    plan: {technique: relevant_trajectory, waypoints: [{location: B}], velocity_scale: 0.2}
     behavior: robot_trajectory_restrictive
   - id: release-B
     plan: {technique: tool_operation, action: open, width: 0.06}
     behavior: robot_trajectory_restrictive
   - id: retreat
-    plan: {technique: user_defined, goal: {location: B, offset: [0, 0, 0.12]}}
+    plan: {technique: user_defined, goal: {location: B, offset: [0, 0, 0.12]}, velocity_scale: 0.25}
     behavior: limited_time_stop

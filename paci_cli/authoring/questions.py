@@ -111,7 +111,7 @@ class AnswersAsker:
         """
         import yaml
 
-        from paci_cli.spec.yaml_loader import YamlLoadError, read_text_file
+        from paci_cli.formats.yaml_loader import YamlLoadError, read_text_file
 
         display = str(path)
         try:

@@ -40,7 +40,7 @@ def read_urdf(folder: Path, answer: str) -> UrdfAnswers | str:
     """The links and movable joints of a URDF file, or why it cannot be used."""
     from xml.etree import ElementTree
 
-    from paci_cli.spec.yaml_loader import YamlLoadError, read_text_file
+    from paci_cli.formats.yaml_loader import YamlLoadError, read_text_file
 
     if not answer.strip():
         return "the path of a URDF file"

@@ -22,9 +22,9 @@ def fitting_behaviors(plan: dict[str, Any]) -> list[str]:
 
     from paci_cli.behaviors import BEHAVIORS
     from paci_cli.errors import UserError
+    from paci_cli.formats.yaml_loader import YamlLoadError, parse_yaml_text
     from paci_cli.spec.checks import check_behaviors
     from paci_cli.spec.load import LoadedTask, validate_task_data
-    from paci_cli.spec.yaml_loader import YamlLoadError, parse_yaml_text
 
     out = []
     for kind in BEHAVIORS.kinds():

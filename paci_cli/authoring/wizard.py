@@ -79,6 +79,8 @@ class Wizard:
             report = validate_task_file(Path(name), name)  # relative paths resolve from it
             diagnostics = [d for d in report.diagnostics if d.severity == "error"]
             for warning in report.diagnostics:
+                if f"'{PROBE}'" in warning.message:  # the probe is not the user's segment
+                    continue
                 if warning.severity == "warning" and warning.message not in self._warned:
                     self._warned.add(warning.message)
                     self.asker.say(f"warning: {warning.message}")

@@ -119,7 +119,7 @@ def _own(path: Path) -> tuple[str, object]:
     """The text of a task file and its own (unmerged) data."""
     from paci_cli.authoring.files import plain
     from paci_cli.errors import TaskFileError
-    from paci_cli.spec.yaml_loader import YamlLoadError, parse_yaml_text, read_text_file
+    from paci_cli.formats.yaml_loader import YamlLoadError, parse_yaml_text, read_text_file
 
     try:
         text = read_text_file(path, str(path))

@@ -105,15 +105,20 @@ def run(
         ),
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
+    allow_stale: Annotated[
+        bool, typer.Option("--allow-stale", help="Use the plan even if its task file changed.")
+    ] = False,
 ) -> None:
     """Execute a plan against a human trace (or an empty cell); write the run directory."""
     from paci_cli.api import run_plan_files
     from paci_cli.cli.render_run import print_run_table
     from paci_cli.human.sensor import sensor_options
+    from paci_cli.plan.io import check_plan_file_fresh
     from paci_cli.run.latency import parse_latency
     from paci_cli.run.loop import RunOptions
     from paci_cli.run.replanning import OnlinePlanning
 
+    check_plan_file_fresh(plan, allow_stale)
     settings = _backend_options(backend_option or [])
     if host is not None:
         settings["host"] = host

@@ -43,6 +43,9 @@ def send_edo(
     heartbeat: Annotated[
         bool, typer.Option(help="Arm the robot's watchdog: it brakes if paci dies.")
     ] = False,
+    allow_stale: Annotated[
+        bool, typer.Option("--allow-stale", help="Use the plan even if its task file changed.")
+    ] = False,
 ) -> None:
     """Stream a plan (or what a run did) to a Comau e.DO, every command acknowledged."""
     from paci_cli.api import init_edo, send_to_edo
@@ -81,6 +84,10 @@ def send_edo(
         print("the e.DO is calibrated" + (" (already)" if not steps else ""))
     if source is None:
         return
+    from paci_cli.plan.io import check_plan_file_fresh
+
+    if plan is not None or not source.is_dir():
+        check_plan_file_fresh(plan if plan is not None else source, allow_stale)
 
     def ask(count: int) -> None:
         if dry_run or yes:

@@ -129,6 +129,9 @@ def sweep(
         float, typer.Option(help="S_p: human approach speed [m/s].", min=0)
     ] = 1.6,
     intrusion: Annotated[float, typer.Option(help="S_p: intrusion distance C [m].", min=0)] = 0.0,
+    allow_stale: Annotated[
+        bool, typer.Option("--allow-stale", help="Use the plan even if its task file changed.")
+    ] = False,
 ) -> None:
     """Run the chosen segments over a grid of parameters; write results, summary and plot."""
     import os
@@ -146,9 +149,12 @@ def sweep(
     from paci_cli.api import run_sweep
     from paci_cli.errors import Diagnostic, UserError
     from paci_cli.human.sensor import sensor_options
+    from paci_cli.plan.io import check_plan_file_fresh
     from paci_cli.sweep.executors import DaskCluster, Executor, InProcess, ProcessPool
     from paci_cli.sweep.separation import SeparationParameters
     from paci_cli.sweep.study import SweepOptions
+
+    check_plan_file_fresh(plan, allow_stale)
 
     latency = _latency(planning_latency)
     executor: Executor

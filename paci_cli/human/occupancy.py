@@ -22,8 +22,16 @@ from paci_cli.human.trace import HumanTrace
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)]
 Seconds = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+Coordinate = Annotated[float, Field(ge=-100.0, le=100.0, allow_inf_nan=False)]
+"""A position in the robot base frame [m] (a cell is metres across, never kilometres)."""
 WORKSPACE_RADIUS = 2.0
 """Occupancy farther than this from the robot base [m] is outside any cell paci plans in."""
+MAX_BUILD_CELLS = 20_000_000
+"""Most voxel tests one ``hov build`` may make (sum over samples and parts): its work bound."""
+MAX_BUILD_SAMPLES = 1_000_000
+"""Most trace samples one ``hov build`` may take (traces x duration x rate)."""
+MAX_VOXELS = 2_000_000
+"""Most voxels a grid file may list."""
 
 
 class VolumeFileError(UserError):
@@ -33,8 +41,8 @@ class VolumeFileError(UserError):
 class Box(StrictModel):
     """An axis-aligned box [m] with its occupancy probability and mean dwell [s]."""
 
-    min: Annotated[list[float], Field(min_length=3, max_length=3)]
-    max: Annotated[list[float], Field(min_length=3, max_length=3)]
+    min: Annotated[list[Coordinate], Field(min_length=3, max_length=3)]
+    max: Annotated[list[Coordinate], Field(min_length=3, max_length=3)]
     probability: Probability
     dwell: Seconds = 0.0
 
@@ -48,9 +56,12 @@ class VoxelGrid(StrictModel):
     version: Literal[1]
     kind: Literal["voxels"]
     voxel: Annotated[float, Field(gt=0.0, le=1.0, allow_inf_nan=False)]
-    origin: Annotated[list[float], Field(min_length=3, max_length=3)]
+    origin: Annotated[list[Coordinate], Field(min_length=3, max_length=3)]
     thresholds: Annotated[list[Probability], Field(min_length=1)]
-    voxels: list[Annotated[list[float], Field(min_length=5, max_length=5)]]
+    voxels: Annotated[
+        list[Annotated[list[float], Field(min_length=5, max_length=5)]],
+        Field(max_length=MAX_VOXELS),
+    ]
     samples: int = 0
     traces: int = 0
     window: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None
@@ -120,8 +131,8 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
     """
     from pydantic import TypeAdapter
 
-    from paci_cli.spec.diagnose import diagnostics_from_validation
-    from paci_cli.spec.yaml_loader import YamlLoadError, load_yaml_file
+    from paci_cli.formats.diagnose import diagnostics_from_validation
+    from paci_cli.formats.yaml_loader import YamlLoadError, load_yaml_file
 
     name = display if display is not None else str(path)
     try:
@@ -132,8 +143,15 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
         raise VolumeFileError(
             name, [Diagnostic(name, 1, 1, "not-a-mapping", "an occupancy file is a mapping")]
         )
+    chosen: dict[object, type[VoxelGrid] | type[BoxList]] = {"voxels": VoxelGrid, "boxes": BoxList}
+    kind = data.get("kind")
     try:
-        model = TypeAdapter(VolumeFile).validate_python(data)
+        # the model of its kind directly: errors then locate without the union's tag in between
+        model = (
+            chosen[kind].model_validate(data)
+            if isinstance(kind, str) and kind in chosen
+            else TypeAdapter(VolumeFile).validate_python(data)
+        )
     except ValidationError as exc:
         from pydantic import BaseModel
 
@@ -149,7 +167,7 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
         highs = np.array([b.max for b in model.boxes]).reshape(-1, 3)
         bad = np.nonzero(np.any(highs <= lows, axis=1))[0]
         if len(bad):
-            from paci_cli.spec.diagnose import locate
+            from paci_cli.formats.diagnose import locate
 
             mark = locate(data, ("boxes", int(bad[0]), "max")).mark
             raise VolumeFileError(
@@ -206,6 +224,11 @@ def _segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.nd
     return distances
 
 
+def _too_large(traces: list[HumanTrace], message: str, hint: str) -> UserError:
+    names = [t.source for t in traces if t.source] or ["--human"]
+    return UserError(message, [Diagnostic(names[0], 0, 0, "too-large", message, hint)])
+
+
 def build_grid(
     traces: list[HumanTrace],
     voxel: float,
@@ -224,12 +247,23 @@ def build_grid(
     occupied: dict[tuple[int, int, int], list[int]] = {}
     samples_total = 0
     origin = np.array([-WORKSPACE_RADIUS] * 3)
+    cells = math.floor(2 * WORKSPACE_RADIUS / voxel)
     runs: dict[tuple[int, int, int], list[float]] = {}
+    plan: list[tuple[HumanTrace, int, int]] = []
     for trace in traces:
-        tracks = {n: t.arrays() for n, t in trace.parts.items() if n not in exclude}
         first = 0 if window is None else max(0, math.ceil(window[0] * rate))
         last = math.floor(trace.duration * rate) if window is None else math.floor(window[1] * rate)
-        steps = max(0, last - first + 1)
+        plan.append((trace, first, max(0, last - first + 1)))
+    if sum(steps for _, _, steps in plan) > MAX_BUILD_SAMPLES:
+        raise _too_large(
+            traces,
+            f"{sum(s for _, _, s in plan)} samples (traces x duration x rate) exceed the "
+            f"{MAX_BUILD_SAMPLES} one build takes",
+            "lower --rate or give a --window",
+        )
+    work = 0
+    for trace, first, steps in plan:
+        tracks = {n: t.arrays() for n, t in trace.parts.items() if n not in exclude}
         last_on: dict[tuple[int, int, int], int] = {}
         start_on: dict[tuple[int, int, int], int] = {}
         for s in range(steps):
@@ -240,8 +274,21 @@ def build_grid(
                 if i < 0:
                     continue
                 a, b, r = starts[i], ends[i], radii[i]
-                lo = np.floor((np.minimum(a, b) - r - origin) / voxel).astype(int)
-                hi = np.floor((np.maximum(a, b) + r - origin) / voxel).astype(int)
+                lo = np.floor((np.minimum(a, b) - r - origin) / voxel)
+                hi = np.floor((np.maximum(a, b) + r - origin) / voxel)
+                lo, hi = (
+                    np.clip(lo, 0, cells - 1).astype(int),
+                    np.clip(hi, -1, cells - 1).astype(int),
+                )
+                if np.any(hi < lo):
+                    continue  # the part is outside the workspace
+                work += int(np.prod(hi - lo + 1))
+                if work > MAX_BUILD_CELLS:
+                    raise _too_large(
+                        [trace],
+                        f"the traces need more than {MAX_BUILD_CELLS} voxel tests",
+                        "use a larger --voxel, a lower --rate or a --window",
+                    )
                 grid = np.stack(
                     np.meshgrid(
                         *(np.arange(a0, a1 + 1) for a0, a1 in zip(lo, hi, strict=True)),
@@ -250,7 +297,10 @@ def build_grid(
                     axis=-1,
                 ).reshape(-1, 3)
                 centres = origin + (grid + 0.5) * voxel
-                inside = grid[_segment_distance(centres, a, b) <= r]
+                keep = (_segment_distance(centres, a, b) <= r) & (
+                    np.linalg.norm(centres, axis=1) <= WORKSPACE_RADIUS
+                )
+                inside = grid[keep]
                 current.update(map(tuple, inside.tolist()))
             for key in current:
                 occupied.setdefault(key, [0])[0] += 1

@@ -15,6 +15,9 @@ import pinocchio as pin
 
 from paci_cli.kin.robot import FloatArray, RobotModel
 
+MAX_TARGET_DISTANCE = 100.0
+"""Targets farther than this from the base [m] are refused at once (no arm reaches them)."""
+
 
 @dataclass(frozen=True, slots=True)
 class IkOptions:
@@ -128,8 +131,18 @@ def solve_ik(
 
     Raises:
         IkFailed: no seed converged.
+        ValueError: ``q_ref`` is not one finite value per joint (the caller checks the dof).
     """
     options = options or IkOptions()
+    q_ref = np.asarray(q_ref, dtype=float)
+    if q_ref.shape != (robot.nq,) or not np.all(np.isfinite(q_ref)):
+        raise ValueError(
+            f"q_ref must be {robot.nq} finite joint values [rad], got shape {q_ref.shape}"
+        )
+    with np.errstate(over="ignore", invalid="ignore"):
+        far = float(np.linalg.norm(np.asarray(target.translation, dtype=float)))
+    if not far <= MAX_TARGET_DISTANCE:  # beyond any arm (or not finite): no solution
+        raise IkFailed(far, 0.0)
     analytic = _analytic(robot)
     if analytic is not None:
         exact = analytic.solve(target)
@@ -140,7 +153,7 @@ def solve_ik(
             )
     rng = np.random.default_rng(options.seed)
     data = robot.model.createData()
-    seeds = [np.clip(np.asarray(q_ref, dtype=float), robot.lower, robot.upper)]
+    seeds = [np.clip(q_ref, robot.lower, robot.upper)]
     seeds += [rng.uniform(robot.lower, robot.upper) for _ in range(options.random_seeds)]
     fallback = [rng.uniform(robot.lower, robot.upper) for _ in range(options.fallback_seeds)]
     solutions: list[IkSolution] = []

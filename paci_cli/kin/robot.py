@@ -14,6 +14,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from paci_cli.errors import RobotModelError
+from paci_cli.kin.sanity import check_model, read_robot_file
 from paci_cli.kin.urdf import PreparedUrdf, default_planning_joints, prepare_urdf, srdf_group
 from paci_cli.robots import GripperDescription, RobotDescription
 
@@ -50,10 +51,7 @@ class RobotModel:
         self.description = description
         self.name = description.name
         urdf_path = description.path(description.urdf)
-        try:
-            urdf_text = urdf_path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise RobotModelError(f"cannot read URDF {urdf_path}: {exc.strerror}") from None
+        urdf_text = read_robot_file(urdf_path)
         package_dirs = [description.path(p) for p in description.package_dirs]
         prepared = prepare_urdf(urdf_text, urdf_path, package_dirs)
         try:
@@ -61,6 +59,7 @@ class RobotModel:
             full_geometry = pin.buildGeomFromUrdfString(full, prepared.xml, pin.COLLISION)
         except (RuntimeError, ValueError) as exc:
             raise RobotModelError(f"pinocchio cannot load {urdf_path}: {exc}") from None
+        check_model(full, str(urdf_path), description.tool_frame)
         if full.nq != full.nv or full.nq == 0:
             raise RobotModelError(
                 f"{urdf_path}: paci supports serial robots with revolute or prismatic joints only"
@@ -211,10 +210,7 @@ class RobotModel:
         if self.description.srdf is None:
             return None
         path = self.description.path(self.description.srdf)
-        try:
-            return path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise RobotModelError(f"cannot read SRDF {path}: {exc.strerror}") from None
+        return read_robot_file(path, "SRDF")
 
     def _self_collision_pairs(self, srdf_text: str | None) -> list[tuple[int, int]]:
         """Pairs of robot geometries worth checking.

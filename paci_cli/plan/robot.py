@@ -22,6 +22,7 @@ def robot_for_plan(plan: Plan, display: str) -> RobotModel:
         PlanFileError: the robot cannot be loaded, or it is not the plan's robot.
     """
     from paci_cli.kin.robot import load_robot
+    from paci_cli.plan.checks import check_against_robot
     from paci_cli.plan.io import check_robot
     from paci_cli.robots import RobotDescription
 
@@ -30,4 +31,5 @@ def robot_for_plan(plan: Plan, display: str) -> RobotModel:
     except RobotModelError as exc:
         raise PlanFileError(str(exc), [Diagnostic(display, 0, 0, "plan-file", str(exc))]) from None
     check_robot(plan, robot.name, robot.sha256, display)
+    check_against_robot(plan, robot, display)  # the plan's copy of the limits is not trusted
     return robot

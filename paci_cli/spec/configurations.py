@@ -347,7 +347,7 @@ class ConfigurationResolver:
         home_ok = self.check_joints(home_loc, home, "robot.home")
         if home_ok:
             self.check_free(home_loc, home, "robot.home")
-        current = home
+        current = home if home_ok else self.robot.home
         out: list[SegmentConfigurations | None] = []
         gripper = self.robot.gripper
         for i, segment in enumerate(task.segments):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from paci_cli.spec.yaml_loader import YamlLoadError, load_yaml_file
+from paci_cli.formats.yaml_loader import YamlLoadError, load_yaml_file
 
 TASK_KEYS = ("segments", "extends")
 """Top-level keys only a task file has (a derived task may omit ``segments``)."""

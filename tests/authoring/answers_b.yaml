@@ -17,7 +17,7 @@
 - D
 - 0 0 0.10            #   offset [m]
 - ""                  #   start: previous
-- ""                  #   velocity scale: keep
+- "0.5"               #   velocity scale (half: it stops within t - emergency)
 - ""                  #   acceleration scale: keep
 - ""                  #   planner: the task's default
 - ""                  #   planning budget: the task's default

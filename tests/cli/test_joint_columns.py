@@ -50,7 +50,7 @@ def test_validate_table_shows_a_flipped_branch_and_the_pinned_one(tmp_path):
     assert "146.3 -51.6 -81.5 0.0 -46.9 -33.7 back/up/flip" in _table(flipped)
     pinned = FLIP.replace("rpy: [180, 0, 0]}", "rpy: [180, 0, 0], branch: {shoulder: front}}")
     path = write(tmp_path, "p.yaml", pinned)
-    assert validate_task_file(path).diagnostics == []
+    assert [d for d in validate_task_file(path).diagnostics if d.code != "stopping-distance"] == []
     assert "-33.7 51.6 81.5 0.0 46.9 146.3 front/up/noflip" in _table(path)
 
 

@@ -14,6 +14,7 @@ from paci_cli.edo import protocol as p
 from paci_cli.edo.client import EdoOptions
 from paci_cli.edo.protocol import EdoError
 from paci_cli.edo.schema import MOVEMENT_COMMAND, PAYLOAD, check_fields
+from paci_cli.errors import PlanFileError
 from paci_cli.plan.io import write_plan
 from tests.run.helpers import example_plan, example_plan_file
 
@@ -190,10 +191,9 @@ def test_targets_beyond_the_limits_are_refused_before_anything_is_sent(tmp_path,
     bad.segments[0].trajectory.q[-1][1] = 2.0  # 114.6 deg on joint 2
     write_plan(bad, tmp_path / "bad.json")
     em = emulator()
-    with pytest.raises(EdoError) as err:
+    with pytest.raises(PlanFileError) as err:  # a plan beyond the limits is refused when read
         _send(tmp_path / "bad.json", em)
-    assert "joint_2" in err.value.diagnostics[0].message
-    assert "nothing was sent" in err.value.diagnostics[0].message
+    assert "joint 2 = 2.0000 rad is outside its limits" in err.value.diagnostics[0].message
     assert em.received == []
 
 

@@ -232,7 +232,7 @@ BY_PATH = f"""  model:
     urdf: {PANDA / "panda.urdf"}
     srdf: {PANDA / "panda.srdf"}
     tool_frame: panda_hand_tcp
-    acceleration_limits: [15, 7.5, 10, 12.5, 15, 20, 20]
+    acceleration_limits: [859.4, 429.7, 573.0, 716.2, 859.4, 1145.9, 1145.9]  # Franka's 15, 7.5, 10, 12.5, 15, 20, 20 rad/s² in this file's degrees
     gripper: {{max_width: 0.08, speed: 0.05, joints: [panda_finger_joint1]}}
   home: [0, -45, 0, -135, 0, 90, 45]
 """

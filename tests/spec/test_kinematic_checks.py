@@ -27,7 +27,12 @@ scene:
 def _check(tmp_path, locations: str, segments: str, name: str = "t.yaml"):
     path = write(tmp_path, name, HEAD + locations + "segments:\n" + segments)
     problems, resolution = check_task(load_task(path))
+    problems = [p for p in problems if p.code not in OTHER_CHECKS]
     return [(p.line, p.severity, p.code) for p in problems], problems, resolution
+
+
+OTHER_CHECKS = {"stopping-distance"}
+"""Checks these tests are not about (tests/spec/test_hostile_inputs.py tests the stopping distance)."""
 
 
 def _goal(location: str, extra: str = "") -> str:
@@ -212,6 +217,7 @@ segments:
     behavior: limited_time_stop
 """
     problems, resolution = check_task(load_task(write(tmp_path, "t.yaml", text)))
+    problems = [p for p in problems if p.code not in OTHER_CHECKS]
     assert [(p.line, p.severity, p.code) for p in problems] == [(10, "warning", "ik-branch")]
     assert "swings a joint 340 deg for a tool move of 0.000 m" in problems[0].message
     assert np.degrees(resolution.segments[1].end[5]) == pytest.approx(-170, abs=0.1)

@@ -2,7 +2,7 @@ from __future__ import annotations
 
 import pytest
 
-from paci_cli.spec.yaml_loader import (
+from paci_cli.formats.yaml_loader import (
     MAX_FILE_BYTES,
     LocDict,
     LocList,

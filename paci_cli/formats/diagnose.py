@@ -10,8 +10,8 @@ from typing import Any, NamedTuple
 from pydantic import BaseModel, ValidationError
 
 from paci_cli.errors import CODES, Diagnostic
+from paci_cli.formats.yaml_loader import LocDict, LocList, Mark
 from paci_cli.registry import did_you_mean
-from paci_cli.spec.yaml_loader import LocDict, LocList, Mark
 
 Loc = tuple[str | int, ...]
 
