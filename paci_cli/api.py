@@ -186,10 +186,7 @@ def run_plan_files(
         BackendError: no such backend, bad options, or the robot refused to start (nothing
             is written).
     """
-    import numpy as np
-
-    from paci_cli.backends import create_backend
-    from paci_cli.backends.base import BackendContext
+    from paci_cli.backends import connect_backend
     from paci_cli.human.sensor import EmulatedSensor, SensorOptions
     from paci_cli.human.trace import load_trace
     from paci_cli.run.loop import run_plan
@@ -203,21 +200,7 @@ def run_plan_files(
         trace = HumanTrace(parts={}, events=[], duration=0.0, source="")
     else:
         trace = load_trace(trace_path, str(trace_path))
-    limits = plan.robot.limits
-    context = BackendContext(
-        tuple(plan.robot.joint_names),
-        tuple(limits.lower),
-        tuple(limits.upper),
-        tuple(limits.velocity),
-        tuple(limits.acceleration),
-        out,
-    )
-    robot_backend = create_backend(backend, backend_options or {}, context)
-    try:
-        robot_backend.connect(np.array(plan.robot.home))
-    except BaseException:
-        robot_backend.close()
-        raise
+    robot_backend = connect_backend(backend, backend_options or {}, plan, out)
     try:
         recorder = RunRecorder(out, robot.joint_names) if out is not None else None
     except BaseException:
@@ -358,7 +341,7 @@ def send_to_edo(
     """
     from paci_cli.edo.client import EdoOptions
     from paci_cli.edo.protocol import EdoError
-    from paci_cli.edo.steps import Sampling, check, from_plan, from_run, select
+    from paci_cli.edo.steps import steps_to_send
     from paci_cli.edo.stream import SendOptions, stream
 
     settings = SendOptions(host, port, speed, record, dry_run, heartbeat, options or EdoOptions())
@@ -371,20 +354,7 @@ def send_to_edo(
         plan = read_plan(source, str(source))
         display = str(source)
     robot = robot_for_plan(plan, display)
-
-    def tool(q: Any) -> tuple[float, float, float]:
-        import numpy as np
-
-        x, y, z = robot.tool_pose(np.asarray(q, dtype=float)).translation
-        return (float(x), float(y), float(z))
-
-    sampling = Sampling(resolution=resolution, tool=tool)
-    chosen = select(plan, segments)
-    if source.is_dir():
-        steps = from_run(source, plan, chosen, sampling)
-    else:
-        steps = from_plan(plan, chosen, sampling)
-    check(steps, plan)
+    steps = steps_to_send(source, plan, robot, segments, resolution)
     if before_moving is not None:
         before_moving(len(steps))
     speed_of_fingers = plan.robot.gripper.speed if plan.robot.gripper is not None else 0.04

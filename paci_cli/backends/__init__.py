@@ -9,11 +9,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from importlib.metadata import entry_points
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from paci_cli.backends.base import BackendContext, BackendKind, RobotBackend
 from paci_cli.errors import BackendError, Diagnostic
 from paci_cli.registry import Registry
+
+if TYPE_CHECKING:
+    from paci_cli.plan.model import Plan
 
 ENTRY_POINT_GROUP = "paci.backends"
 
@@ -114,3 +118,31 @@ def create_backend(kind: str, options: Mapping[str, str], context: BackendContex
 
 
 _register_builtins()
+
+
+def connect_backend(
+    kind: str, options: Mapping[str, str], plan: Plan, out: Path | None
+) -> RobotBackend:
+    """Create backend ``kind`` for ``plan`` and connect it at the plan's home configuration.
+
+    Raises:
+        BackendError: as :func:`create_backend`, or the robot refused to start (it is closed).
+    """
+    import numpy as np
+
+    limits = plan.robot.limits
+    context = BackendContext(
+        tuple(plan.robot.joint_names),
+        tuple(limits.lower),
+        tuple(limits.upper),
+        tuple(limits.velocity),
+        tuple(limits.acceleration),
+        out,
+    )
+    backend = create_backend(kind, options, context)
+    try:
+        backend.connect(np.array(plan.robot.home))
+    except BaseException:
+        backend.close()
+        raise
+    return backend

@@ -17,10 +17,15 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+import numpy as np
 
 from paci_cli.edo.protocol import EdoError, degrees
 from paci_cli.plan.model import Plan
+
+if TYPE_CHECKING:
+    from paci_cli.kin.robot import RobotModel
 
 ToolPosition = Callable[[Sequence[float]], tuple[float, float, float]]
 """Tool position [m] in the base frame of a configuration [rad]."""
@@ -278,3 +283,27 @@ def check(steps: list[Step], plan: Plan) -> None:
                 f"step {k} of segment '{step.segment}': gripper width {step.width_mm} mm is "
                 "outside 0-80 mm"
             )
+
+
+def steps_to_send(
+    source: Path, plan: Plan, robot: RobotModel, segments: str | None, resolution: int
+) -> list[Step]:
+    """The checked steps of a plan file or of a run directory of it (``segments``: ``A..B``).
+
+    Raises:
+        EdoError: a step beyond the robot's limits (nothing is sent).
+        UserError: a run directory that is not the plan's, or was edited.
+    """
+
+    def tool(q: Any) -> tuple[float, float, float]:
+        x, y, z = robot.tool_pose(np.asarray(q, dtype=float)).translation
+        return (float(x), float(y), float(z))
+
+    sampling = Sampling(resolution=resolution, tool=tool)
+    chosen = select(plan, segments)
+    if source.is_dir():
+        steps = from_run(source, plan, chosen, sampling)
+    else:
+        steps = from_plan(plan, chosen, sampling)
+    check(steps, plan)
+    return steps

@@ -15,7 +15,7 @@ import math
 import time
 import traceback
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -24,7 +24,7 @@ from paci_cli.backends.base import RobotBackend
 from paci_cli.human.sensor import Sensor, SensorOptions, SensorReading
 from paci_cli.human.trace import HumanTrace
 from paci_cli.kin.collision import CollisionWorld, DistanceQuery, ObstacleShape
-from paci_cli.kin.robot import FloatArray, RobotModel
+from paci_cli.kin.robot import RobotModel
 from paci_cli.plan.model import Plan
 from paci_cli.results.summary import PlanningSummary, PlanRef, RunSummary, SegmentSummary, Status
 from paci_cli.run.alarm import Alarm
@@ -32,50 +32,14 @@ from paci_cli.run.context import RunContext
 from paci_cli.run.follower import Command
 from paci_cli.run.latency import LatencyModel
 from paci_cli.run.observers import LiveView, RecorderObserver, RunObserver
+from paci_cli.run.options import RunOptions
 from paci_cli.run.overrides import check_overrides, override_behavior
 from paci_cli.run.recorder import RunRecorder
-from paci_cli.run.replanning import OnlinePlanning, PlanningGuardExceeded, warm_up
+from paci_cli.run.replanning import PlanningGuardExceeded, warm_up
 from paci_cli.run.segment import SegmentRun
 
 PAYLOAD_RADIUS = 0.026
 """Radius of the sphere that stands for a carried block [m] (a 30 mm cube's half-diagonal)."""
-
-
-@dataclass(frozen=True)
-class RunOptions:
-    """Tunables of :func:`run_plan`.
-
-    Attributes:
-        rate: control rate [Hz].
-        seed: seed of the online planners.
-        max_time: the run ends (``timeout``) after this much simulated time [s]; ``None``:
-            ten times the plan's nominal duration plus 60 s.
-        behaviors: per segment id, a behaviour kind that replaces the plan's (with its default
-            cost table and the plan's distances), e.g. to compare with ``unlimited_time_stop``.
-        online_planning: the replan/reconnect planner settings.
-        planning_budget: validity checks per online planning attempt for every segment
-            (``--planning-budget``); ``None``: each segment's ``replan_budget`` from the plan.
-        wait_for_enter: called at a wait without a confirm left in the trace; returns when
-            the operator pressed ENTER (``--interactive``); ``None``: the run ends ``stalled``.
-        confirm_after: an emulated operator who confirms every wait this long after it
-            starts [s] (the trace's confirm events are then not used); ``None``: the k-th
-            confirm of the trace ends the k-th wait (at once if it came before the wait).
-    """
-
-    rate: float = 100.0
-    seed: int = 0
-    max_time: float | None = None
-    behaviors: dict[str, str] = field(default_factory=dict)
-    online_planning: OnlinePlanning = field(default_factory=OnlinePlanning)
-    planning_budget: int | None = None
-    wait_for_enter: Callable[[str], None] | None = None
-    confirm_after: float | None = None
-
-    def __post_init__(self) -> None:
-        if not 1.0 <= self.rate <= 10_000.0:
-            raise ValueError("rate must be within 1..10000 Hz")
-        if self.planning_budget is not None and self.planning_budget < 1:
-            raise ValueError("the planning budget must be at least one validity check")
 
 
 @dataclass
@@ -428,4 +392,4 @@ def simulate(
     )
 
 
-__all__ = ["FloatArray", "OnlineRun", "RunOptions", "RunResult", "run_plan", "simulate"]
+__all__ = ["OnlineRun", "RunOptions", "RunResult", "run_plan", "simulate"]
