@@ -210,6 +210,8 @@ def bench_run(repeats: int) -> dict[str, object]:
     latencies: dict[str, list[float]] = {"reconnect": [], "replan": []}
     simulated: list[float] = []
     failed = 0
+    fit_rows: list[tuple[float, float, float]] = []
+    fit_walls: list[float] = []
     replan_first = plan.model_copy(deep=True)
     segment = next(s for s in replan_first.segments if s.id == "transfer-A-C")
     segment.behavior.costs["replan"] = CostRef(base=2.5, dist=0.15, delay=0.0)
@@ -228,9 +230,14 @@ def bench_run(repeats: int) -> dict[str, object]:
                 SimBackend(),
                 RunOptions(confirm_after=2.0, seed=seed),
             )
-            for kind, ok, wall in result.context.diagnostics.planning:
+            attempts = [e for e in result.events if e["type"] in ("replan", "reconnect")]
+            for (kind, ok, wall), event in zip(
+                result.context.diagnostics.planning, attempts, strict=True
+            ):
                 latencies[kind].append(wall * 1e3)  # failed attempts included
                 failed += not ok
+                fit_rows.append((1.0, event["validity_checks"], event["gridpoints"]))
+                fit_walls.append(wall)
             simulated += [
                 e["latency"] * 1e3 for e in result.events if e["type"] in ("replan", "reconnect")
             ]
@@ -242,11 +249,12 @@ def bench_run(repeats: int) -> dict[str, object]:
             "goal_p95": 8.0,
         }
     out["online_attempts_failed"] = failed
+    out["latency_model_fit"] = _fit_latency_model(fit_rows, fit_walls)
     out["simulated_planning_latency_ms"] = {
         "p50": float(np.percentile(simulated, 50)) if simulated else None,
         "p95": float(np.percentile(simulated, 95)) if simulated else None,
         "count": len(simulated),
-        "model": "setup 2 ms + 7.5 µs per validity check + 15 µs per gridpoint (run/latency.py)",
+        "model": "setup 0.2 ms + 7.5 µs per validity check + 100 µs per gridpoint (run/latency.py)",
     }
     query = DistanceQuery(robot, 0.026)
     reading = EmulatedSensor(trace).read(10.0)
@@ -572,6 +580,29 @@ def bench_robots() -> dict[str, object]:
         entry["warm_compile_ms"] = _warm_compile_ms(task)
         out[name] = entry
     return out
+
+
+def _fit_latency_model(rows: list[tuple[float, float, float]], walls: list[float]) -> object:
+    """Least-squares setup [ms], cost per check [µs] and per gridpoint [µs] of online attempts."""
+    from paci_cli.run.latency import LatencyModel
+
+    if len(rows) < 3:
+        return None
+    coef, *_ = np.linalg.lstsq(np.array(rows), np.array(walls), rcond=None)
+    model = LatencyModel()
+    return {
+        "attempts": len(rows),
+        "fitted": {
+            "setup_ms": coef[0] * 1e3,
+            "check_us": coef[1] * 1e6,
+            "gridpoint_us": coef[2] * 1e6,
+        },
+        "model": {
+            "setup_ms": model.setup * 1e3,
+            "check_us": model.per_check * 1e6,
+            "gridpoint_us": model.per_gridpoint * 1e6,
+        },
+    }
 
 
 def bench_limits(scenarios: int = 24) -> dict[str, object]:

@@ -4,7 +4,7 @@ A simulated run must not depend on how fast the computer running it is, yet plan
 free on a real controller: while a detour is computed the robot stays stopped. The latency of
 an attempt is therefore modelled from its work — validity checks and retiming gridpoints — at
 costs measured once per robot model (``make bench`` measures them again:
-``benchmarks/results.json``, ``online_planning.cost_per_check_us``).
+``benchmarks/results.json``, ``run.latency_model_fit``).
 
     latency = setup + checks · cost_per_check + gridpoints · cost_per_gridpoint
 """
@@ -13,11 +13,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-SETUP = 0.002
+SETUP = 0.2e-3
 """Fixed cost of an attempt [s]: building the planning problem and the collision world."""
 
-COST_PER_GRIDPOINT = 15e-6
-"""TOPP-RA (seidel solver) per gridpoint [s] (PITFALLS.md: ~15 µs)."""
+COST_PER_GRIDPOINT = 100e-6
+"""Retiming per TOPP-RA gridpoint [s]: densifying, the spline, TOPP-RA and the dense limit
+check together (TOPP-RA alone is ~15 µs, PITFALLS.md)."""
 
 CHECK_COST_PER_PAIR = 0.073e-6
 """Collision check cost per collision pair [s], fitted on the e.DO's capsule model."""
@@ -27,7 +28,12 @@ CHECK_COST_OVERHEAD = 2.0e-6
 
 MEASURED_CHECK_COST = {"edo": 7.5e-6}
 """Cost of one validity check [s] measured per built-in robot model on the reference machine
-(2-core x86-64; a padded check against the scene and two inflated human capsules)."""
+(2-core x86-64; a padded check against the scene and two inflated human capsules).
+
+The three costs were fitted (least squares of wall time on checks and gridpoints) over the
+online attempts of 12 long obstructions of customization A's segment 5 — 7.4 µs per check,
+101 µs per gridpoint, 0.15 ms setup; ``make bench`` refits them
+(``run.latency_model_fit``) so a drift shows."""
 
 
 @dataclass(frozen=True, slots=True)
