@@ -8,6 +8,8 @@ from typing import Annotated
 import typer
 
 from paci_cli.cli.boundary import boundary
+from paci_cli.cli.options import PlanningBudget, PlanningLatency
+from paci_cli.cli.options import planning_latency as parse_planning_latency
 
 
 def _behaviors(values: list[str]) -> dict[str, str]:
@@ -18,16 +20,6 @@ def _behaviors(values: list[str]) -> dict[str, str]:
             raise typer.BadParameter(f"expected SEGMENT=BEHAVIOR, got {value!r}")
         out[segment] = kind
     return out
-
-
-def _latency(text: str) -> str:
-    from paci_cli.run.latency import parse_latency
-
-    try:
-        parse_latency(text)
-    except ValueError:
-        raise typer.BadParameter(f"{text!r}: 'model' or a number of seconds >= 0") from None
-    return text
 
 
 def _backend_options(values: list[str]) -> dict[str, str]:
@@ -58,21 +50,8 @@ def run(
         float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
     ] = None,
     seed: Annotated[int, typer.Option(help="Seed of the sensor noise and online planners.")] = 0,
-    planning_budget: Annotated[
-        int | None,
-        typer.Option(
-            help="Validity checks per online replan/reconnect attempt (default: the plan's).",
-            min=1,
-        ),
-    ] = None,
-    planning_latency: Annotated[
-        str,
-        typer.Option(
-            help="Simulated duration of an online planning attempt: 'model' (from its work), "
-            "or seconds (0: instantaneous).",
-            callback=_latency,
-        ),
-    ] = "model",
+    planning_budget: PlanningBudget = None,
+    planning_latency: PlanningLatency = "model",
     backend: Annotated[
         str, typer.Option(help="Robot backend (paci kinds lists them with their options).")
     ] = "sim",
@@ -114,7 +93,6 @@ def run(
     from paci_cli.cli.render_run import print_run_table
     from paci_cli.human.sensor import sensor_options
     from paci_cli.plan.io import check_plan_file_fresh
-    from paci_cli.run.latency import parse_latency
     from paci_cli.run.loop import RunOptions
     from paci_cli.run.replanning import OnlinePlanning
 
@@ -135,7 +113,7 @@ def run(
         behaviors=_behaviors(behavior or []),
         wait_for_enter=enter if interactive else None,
         confirm_after=confirm_after,
-        online_planning=OnlinePlanning(latency=parse_latency(planning_latency)),
+        online_planning=OnlinePlanning(latency=parse_planning_latency(planning_latency)),
         planning_budget=planning_budget,
     )
     sensor = sensor_options(sensor_rate, sensor_noise, sensor_latency, stale_after, seed)

@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from paci_cli.cli.boundary import boundary
+from paci_cli.cli.options import PlanningBudget, PlanningLatency
+from paci_cli.cli.options import planning_latency as parse_planning_latency
 
 if TYPE_CHECKING:
     from paci_cli.human.synth import Obstruction
@@ -55,20 +57,6 @@ def _obstruction(text: str, segment: str) -> Obstruction:
         raise refuse(str(exc), 1) from None
 
 
-def _latency(text: str) -> float | None:
-    """``--planning-latency``: ``model`` or seconds, as a located error when neither."""
-    from paci_cli.errors import Diagnostic, UserError
-    from paci_cli.run.latency import parse_latency
-
-    try:
-        return parse_latency(text)
-    except ValueError:
-        message = f"--planning-latency {text!r}: expected 'model' or seconds >= 0"
-        raise UserError(
-            message, [Diagnostic("--planning-latency", 0, 0, "run-option", message)]
-        ) from None
-
-
 @boundary
 def sweep(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
@@ -111,20 +99,8 @@ def sweep(
     confirm_after: Annotated[
         float, typer.Option(help="Emulated operator at waits [s].", min=0)
     ] = 2.0,
-    planning_budget: Annotated[
-        int | None,
-        typer.Option(
-            help="Validity checks per online replan/reconnect attempt (default: the plan's).",
-            min=1,
-        ),
-    ] = None,
-    planning_latency: Annotated[
-        str,
-        typer.Option(
-            help="Simulated time of an online planning attempt: 'model' (from the work "
-            "done) or SECONDS."
-        ),
-    ] = "model",
+    planning_budget: PlanningBudget = None,
+    planning_latency: PlanningLatency = "model",
     human_speed: Annotated[
         float, typer.Option(help="S_p: human approach speed [m/s].", min=0)
     ] = 1.6,
@@ -156,7 +132,7 @@ def sweep(
 
     check_plan_file_fresh(plan, allow_stale)
 
-    latency = _latency(planning_latency)
+    latency = parse_planning_latency(planning_latency)
     executor: Executor
     if scheduler is not None and dask_local is not None:
         message = "give --scheduler or --dask-local, not both"

@@ -111,12 +111,7 @@ class BehaviorRef(_Model):
     @property
     def distances(self) -> SafetyDistances:
         """The four distances as the one type the rest of paci uses [m]."""
-        return SafetyDistances(
-            self.reaction_distance,
-            self.inflation_radius,
-            self.emergency_distance,
-            self.alert_distance,
-        )
+        return SafetyDistances.of(self)
 
 
 class TrajectoryRef(_Model):

@@ -130,12 +130,7 @@ class Defaults(StrictModel):
     @property
     def distances(self) -> SafetyDistances:
         """The default safety distances as the one type the rest of paci uses [m]."""
-        return SafetyDistances(
-            self.reaction_distance,
-            self.inflation_radius,
-            self.emergency_distance,
-            self.alert_distance,
-        )
+        return SafetyDistances.of(self)
 
 
 class Segment(StrictModel):

@@ -142,7 +142,7 @@ def test_bad_sensor_settings_name_their_options():
 
 
 def test_planning_latency_of_the_command_line():
-    from paci_cli.cli.sweep import _latency
+    from paci_cli.cli.options import planning_latency as _latency
 
     assert _latency("model") is None and _latency("0.05") == 0.05
     with pytest.raises(UserError, match="expected 'model' or seconds >= 0"):

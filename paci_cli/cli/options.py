@@ -1,0 +1,36 @@
+"""Options several commands share, declared once: the online planner's budget and latency."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+PlanningBudget = Annotated[
+    int | None,
+    typer.Option(
+        help="Validity checks per online replan/reconnect attempt (default: the plan's).", min=1
+    ),
+]
+
+PlanningLatency = Annotated[
+    str,
+    typer.Option(
+        help="Simulated duration of an online planning attempt: 'model' (from its work), "
+        "or seconds (0: instantaneous)."
+    ),
+]
+
+
+def planning_latency(text: str) -> float | None:
+    """``--planning-latency``: ``model`` (None) or seconds, a located error when neither."""
+    from paci_cli.errors import Diagnostic, UserError
+    from paci_cli.run.latency import parse_latency
+
+    try:
+        return parse_latency(text)
+    except ValueError:
+        message = f"--planning-latency {text!r}: expected 'model' or seconds >= 0"
+        raise UserError(
+            message, [Diagnostic("--planning-latency", 0, 0, "run-option", message)]
+        ) from None
