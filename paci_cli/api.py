@@ -136,7 +136,7 @@ def compile_task(
     loaded = load_task(path, display if display is not None else str(path))
     plan = compile_loaded(loaded, CompileOptions(seed=seed, step=step), progress)
     if out is not None:
-        write_plan(plan, out)
+        return write_plan(plan, out)  # sealed by the one serialisation it writes
     return seal(plan)
 
 

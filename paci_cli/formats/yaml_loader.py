@@ -1,9 +1,11 @@
 """Strict YAML loading that keeps node positions.
 
 PyYAML alone keeps the last of two duplicate keys, expands aliases without bound and forgets where
-a value came from. This loader composes the node graph with ``yaml.SafeLoader``, then builds plain
-Python data itself: duplicate keys, merge keys, unknown tags, oversized files and alias bombs become
-diagnostics, and every mapping and sequence remembers the position of each of its entries, so later
+a value came from. This loader composes the node graph with libyaml (``yaml.CSafeLoader``; with
+the pure-Python ``yaml.SafeLoader`` when libyaml is missing, and to word every syntax error the
+same way), then builds plain Python data itself: duplicate keys, merge keys, unknown tags,
+oversized files and alias bombs become diagnostics, and every mapping and sequence remembers the
+position of each of its entries, so later
 validation errors can point at ``file:line:col``.
 """
 
@@ -40,6 +42,7 @@ _TIMESTAMP = "tag:yaml.org,2002:timestamp"
 _MAP = "tag:yaml.org,2002:map"
 _SEQ = "tag:yaml.org,2002:seq"
 _MERGE = "tag:yaml.org,2002:merge"
+_LIBYAML: bool = getattr(yaml, "__with_libyaml__", False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -198,6 +201,45 @@ def _problem_from_yaml_error(file: str, exc: yaml.YAMLError) -> Diagnostic:
     return Diagnostic(file, mark.line + 1, mark.column + 1, "yaml-syntax", message)
 
 
+def _encoding_error(text: str, file: str, position: int, character: int) -> YamlLoadError:
+    line = text[:position].count("\n") + 1
+    col = position - (text.rfind("\n", 0, position) + 1) + 1
+    message = f"character #x{character:04x} is not allowed"
+    return YamlLoadError([Diagnostic(file, line, col, "encoding", message)])
+
+
+def _compose_fast(text: str) -> tuple[yaml.SafeLoader, yaml.Node | None] | None:
+    """The node graph composed by libyaml, or ``None`` when the pure-Python loader must say why.
+
+    libyaml words syntax errors differently; on any problem the caller composes again with the
+    pure-Python loader, so diagnostics do not depend on which one is installed.
+    """
+    if not _LIBYAML:
+        return None
+    loader: Any = yaml.CSafeLoader(text)
+    try:
+        return loader, loader.get_single_node()
+    except (yaml.YAMLError, RecursionError):
+        loader.dispose()
+        return None
+
+
+def _compose_pure(text: str, file: str) -> tuple[yaml.SafeLoader, yaml.Node | None]:
+    try:
+        loader = yaml.SafeLoader(text)
+    except yaml.reader.ReaderError as exc:
+        raise _encoding_error(text, file, exc.position, exc.character) from None
+    try:
+        return loader, loader.get_single_node()
+    except yaml.YAMLError as exc:
+        loader.dispose()
+        raise YamlLoadError([_problem_from_yaml_error(file, exc)]) from None
+    except RecursionError:
+        loader.dispose()
+        diag = Diagnostic(file, 1, 1, "yaml-syntax", f"nesting deeper than {MAX_DEPTH} levels")
+        raise YamlLoadError([diag]) from None
+
+
 def parse_yaml_text(text: str, file: str) -> Any:
     """Parse one YAML document strictly.
 
@@ -211,26 +253,12 @@ def parse_yaml_text(text: str, file: str) -> Any:
     Raises:
         YamlLoadError: with every problem found.
     """
+    unprintable = yaml.reader.Reader.NON_PRINTABLE.search(text)  # what SafeLoader refuses
+    if unprintable is not None:
+        raise _encoding_error(text, file, unprintable.start(), ord(unprintable.group()))
+    composed = _compose_fast(text) or _compose_pure(text, file)
+    loader, node = composed
     try:
-        loader = yaml.SafeLoader(text)
-    except yaml.reader.ReaderError as exc:
-        line = text[: exc.position].count("\n") + 1
-        col = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
-        raise YamlLoadError(
-            [
-                Diagnostic(
-                    file, line, col, "encoding", f"character #x{exc.character:04x} is not allowed"
-                )
-            ]
-        ) from None
-    try:
-        try:
-            node = loader.get_single_node()
-        except yaml.YAMLError as exc:
-            raise YamlLoadError([_problem_from_yaml_error(file, exc)]) from None
-        except RecursionError:
-            diag = Diagnostic(file, 1, 1, "yaml-syntax", f"nesting deeper than {MAX_DEPTH} levels")
-            raise YamlLoadError([diag]) from None
         if node is None:
             return None
         builder = _Builder(loader, file)

@@ -10,7 +10,8 @@ import numpy as np
 import pinocchio as pin
 
 from paci_cli.kin.collision import CollisionWorld
-from paci_cli.kin.ik import IkFailed, IkOptions, solve_ik
+from paci_cli.kin.ik import IkFailed, IkOptions, analytic_solver, solve_ik
+from paci_cli.kin.ik_edo import Branch
 from paci_cli.kin.robot import FloatArray, RobotModel
 
 
@@ -56,7 +57,10 @@ def follow_line(
     """Joint configurations along the straight tool motion from FK(q_start) to ``goal``.
 
     Positions are interpolated linearly, orientations by SLERP; each sample is solved by IK
-    seeded with the previous one only (no random seeds: the arm must not change branch).
+    seeded with the previous one only (no random seeds: the arm must not change branch). With
+    the closed-form solver, a sample is solved on the previous sample's branch alone when that
+    solution is provably the nearest one (see ``EdoIk.nearest_on_branch``); the same
+    configurations as solving every branch, for an eighth of the work.
 
     Returns:
         Configurations (n, dof) [rad], the first equal to ``q_start``.
@@ -71,18 +75,26 @@ def follow_line(
     angle = float(np.linalg.norm(pin.log3(delta.rotation)))
     n = max(1, math.ceil(max(distance / options.position_step, angle / options.rotation_step)))
     local = IkOptions(random_seeds=0, fallback_seeds=0, max_iterations=60)
+    twist = pin.log6(delta)
+    analytic = analytic_solver(robot)
+    branch: Branch | None = None
     q = np.array(q_start, dtype=float)
     out = [q]
     for k in range(1, n + 1):
         fraction = k / n
-        pose = start * pin.exp6(pin.log6(delta) * fraction)
+        pose = start * pin.exp6(twist * fraction)
         pose.translation = start.translation + (goal.translation - start.translation) * fraction
-        try:
-            solution = solve_ik(robot, pose, q, local)[0].q
-        except IkFailed:
-            raise LineFailed(
-                fraction, "unreachable", "the tool line leaves the reachable space"
-            ) from None
+        # on the previous sample's branch when that is provably the nearest solution; else all
+        solution = None if branch is None else analytic.nearest_on_branch(pose, q, branch)
+        if solution is None:
+            try:
+                solution = solve_ik(robot, pose, q, local)[0].q
+            except IkFailed:
+                raise LineFailed(
+                    fraction, "unreachable", "the tool line leaves the reachable space"
+                ) from None
+            if analytic is not None:
+                branch = analytic.branch_of_solution(pose, solution)
         if float(np.max(np.abs(solution - q))) > options.max_joint_jump:
             raise LineFailed(
                 fraction,

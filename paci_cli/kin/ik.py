@@ -102,7 +102,8 @@ def _descend(
     return q, err_p, err_r
 
 
-def _analytic(robot: RobotModel) -> Any:
+def analytic_solver(robot: RobotModel) -> Any:
+    """The robot's closed-form IK solver (built once per robot), or ``None`` if it has none."""
     solver = getattr(robot, "_analytic_ik", None)
     if solver is None and robot.description.analytic_ik == "edo":
         from paci_cli.kin.ik_edo import EdoIk
@@ -143,7 +144,7 @@ def solve_ik(
         far = float(np.linalg.norm(np.asarray(target.translation, dtype=float)))
     if not far <= MAX_TARGET_DISTANCE:  # beyond any arm (or not finite): no solution
         raise IkFailed(far, 0.0)
-    analytic = _analytic(robot)
+    analytic = analytic_solver(robot)
     if analytic is not None:
         exact = analytic.solve(target)
         if exact:

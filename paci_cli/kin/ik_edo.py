@@ -10,7 +10,7 @@ by forward kinematics before it is returned.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -41,43 +41,85 @@ def _wrap(angle: float) -> float:
     return math.atan2(math.sin(angle), math.cos(angle))
 
 
-def flange_solutions(rotation: FloatArray, position: FloatArray) -> list[FloatArray]:
-    """Every joint vector [rad] (limits not applied) placing the flange at the given pose."""
+Branch = tuple[float, float, float]
+"""Signs (shoulder, elbow, wrist) that pick one of the closed form's eight solutions."""
+
+BRANCHES: tuple[Branch, ...] = tuple(
+    (shoulder, elbow, wrist)
+    for shoulder in (1.0, -1.0)
+    for elbow in (1.0, -1.0)
+    for wrist in (1.0, -1.0)
+)
+"""Every branch, in the order :func:`flange_solutions` lists their solutions."""
+
+_SINGULAR_SIN = 1e-9
+"""|sin t5| below which the wrist is singular: only t4 + t6 (or t4 - t6) is defined."""
+
+
+class BranchSolution(NamedTuple):
+    """One branch's joint vector and how far every other branch's solution is from it.
+
+    Attributes:
+        q: joint vector [rad] (limits not applied).
+        separation: a lower bound on the distance from ``q`` to the solution of any other
+            branch for the same pose [rad] (0 near a singularity, where branches meet).
+    """
+
+    q: FloatArray
+    separation: float
+
+
+def branch_solution(
+    rotation: FloatArray, position: FloatArray, branch: Branch
+) -> BranchSolution | None:
+    """The joint vector [rad] of one branch placing the flange at the pose (None: out of reach).
+
+    Every other branch differs from it by pi in joint 1 (the other shoulder), by
+    min(2 beta, 2 pi - 2 beta) in joint 3 (the other elbow, beta the elbow angle) or by pi in
+    joints 4 and 6 (the other wrist), which gives ``separation``.
+    """
+    shoulder, elbow, wrist_sign = branch
     wrist = position - D6 * rotation[:, 2]
     x, y, z = wrist
     r = math.hypot(x, y)
+    t1 = math.atan2(y, x) if shoulder > 0 else math.atan2(-y, -x)
+    big_x = shoulder * r
+    big_y = D1 - z
+    cos_b = (big_x**2 + big_y**2 - A2**2 - D4**2) / (2 * A2 * D4)
+    if abs(cos_b) > 1.0 + 1e-12:
+        return None
+    cos_b = max(-1.0, min(1.0, cos_b))
+    beta = elbow * math.acos(cos_b)
+    t2 = math.atan2(big_y, big_x) - math.atan2(D4 * math.sin(beta), A2 + D4 * math.cos(beta))
+    t3 = beta - math.pi / 2
+    r03 = _rz(t1) @ _RX_M90 @ _rz(t2) @ _rz(t3) @ _RX_M90
+    r36 = r03.T @ rotation
+    sin_b = math.hypot(r36[0, 2], r36[1, 2])
+    sb = wrist_sign * sin_b
+    b = math.atan2(sb, r36[2, 2])
+    if abs(sb) < _SINGULAR_SIN:  # wrist singularity: only t4 + t6 (or t4 - t6) is defined
+        t4 = 0.0
+        if r36[2, 2] > 0:
+            t6 = math.atan2(r36[1, 0], r36[0, 0])
+        else:
+            t6 = math.atan2(r36[1, 0], -r36[0, 0])
+    else:
+        t4 = math.atan2(r36[1, 2] / sb, r36[0, 2] / sb)
+        t6 = math.atan2(r36[2, 1] / sb, -r36[2, 0] / sb)
+    theta = np.array([t1, t2, t3, t4, -b, t6])
+    q = np.array([_wrap(v) for v in theta - BIAS])
+    elbows = min(2 * abs(beta), 2 * math.pi - 2 * abs(beta))
+    separation = 0.0 if abs(sb) < 1e-6 else min(math.pi, elbows)
+    return BranchSolution(q, separation * (1.0 - 1e-6))
+
+
+def flange_solutions(rotation: FloatArray, position: FloatArray) -> list[FloatArray]:
+    """Every joint vector [rad] (limits not applied) placing the flange at the given pose."""
     out: list[FloatArray] = []
-    for shoulder in (1.0, -1.0):
-        t1 = math.atan2(y, x) if shoulder > 0 else math.atan2(-y, -x)
-        big_x = shoulder * r
-        big_y = D1 - z
-        cos_b = (big_x**2 + big_y**2 - A2**2 - D4**2) / (2 * A2 * D4)
-        if abs(cos_b) > 1.0 + 1e-12:
-            continue
-        cos_b = max(-1.0, min(1.0, cos_b))
-        for elbow in (1.0, -1.0):
-            beta = elbow * math.acos(cos_b)
-            t2 = math.atan2(big_y, big_x) - math.atan2(
-                D4 * math.sin(beta), A2 + D4 * math.cos(beta)
-            )
-            t3 = beta - math.pi / 2
-            r03 = _rz(t1) @ _RX_M90 @ _rz(t2) @ _rz(t3) @ _RX_M90
-            r36 = r03.T @ rotation
-            sin_b = math.hypot(r36[0, 2], r36[1, 2])
-            for wrist_sign in (1.0, -1.0):
-                sb = wrist_sign * sin_b
-                b = math.atan2(sb, r36[2, 2])
-                if abs(sb) < 1e-9:  # wrist singularity: only t4 + t6 (or t4 - t6) is defined
-                    t4 = 0.0
-                    if r36[2, 2] > 0:
-                        t6 = math.atan2(r36[1, 0], r36[0, 0])
-                    else:
-                        t6 = math.atan2(r36[1, 0], -r36[0, 0])
-                else:
-                    t4 = math.atan2(r36[1, 2] / sb, r36[0, 2] / sb)
-                    t6 = math.atan2(r36[2, 1] / sb, -r36[2, 0] / sb)
-                theta = np.array([t1, t2, t3, t4, -b, t6])
-                out.append(np.array([_wrap(v) for v in theta - BIAS]))
+    for branch in BRANCHES:
+        solution = branch_solution(rotation, position, branch)
+        if solution is not None:
+            out.append(solution.q)
     return out
 
 
@@ -89,25 +131,61 @@ class EdoIk:
         zero = np.zeros(robot.nq)
         flange = robot.frame_pose(zero, "flange")
         self.tool_in_flange = flange.actInv(robot.tool_pose(zero))
+        self.flange_in_tool = self.tool_in_flange.inverse()
         self.data = robot.model.createData()
+
+    def _reaches(self, q: FloatArray, target: Any, tolerance: float) -> bool:
+        import pinocchio as pin
+
+        pin.framesForwardKinematics(self.robot.model, self.data, q)
+        error = pin.log6(self.data.oMf[self.robot.tool_frame_id].actInv(target)).vector
+        return float(np.linalg.norm(error)) < tolerance
 
     def solve(self, target: Any, tolerance: float = 1e-6) -> list[FloatArray]:
         """Joint vectors within the limits whose tool frame reaches ``target`` (pin.SE3)."""
-        import pinocchio as pin
-
-        flange = target * self.tool_in_flange.inverse()
+        flange = target * self.flange_in_tool
         robot = self.robot
         found: list[FloatArray] = []
         for q in flange_solutions(np.asarray(flange.rotation), np.asarray(flange.translation)):
             if not robot.within_limits(q):
                 continue
-            pin.framesForwardKinematics(robot.model, self.data, q)
-            error = pin.log6(self.data.oMf[robot.tool_frame_id].actInv(target)).vector
-            if float(np.linalg.norm(error)) < tolerance and all(
+            if self._reaches(q, target, tolerance) and all(
                 np.linalg.norm(q - other) > 1e-6 for other in found
             ):
                 found.append(q)
         return found
+
+    def branch_of_solution(self, target: Any, q: FloatArray) -> Branch | None:
+        """The branch whose closed-form solution for ``target`` is exactly ``q`` (None: none)."""
+        flange = target * self.flange_in_tool
+        rotation, position = np.asarray(flange.rotation), np.asarray(flange.translation)
+        for branch in BRANCHES:
+            solution = branch_solution(rotation, position, branch)
+            if solution is not None and np.array_equal(solution.q, q):
+                return branch
+        return None
+
+    def nearest_on_branch(
+        self, target: Any, q_ref: FloatArray, branch: Branch, tolerance: float = 1e-6
+    ) -> FloatArray | None:
+        """The solution :meth:`solve` would list first by distance to ``q_ref``, from one branch.
+
+        Returns the branch's solution when it is within the limits, reaches ``target``, and is
+        nearer to ``q_ref`` than half its separation from every other branch (then no other
+        solution can be nearer); ``None`` when that is not shown (solve them all instead).
+        """
+        flange = target * self.flange_in_tool
+        solution = branch_solution(
+            np.asarray(flange.rotation), np.asarray(flange.translation), branch
+        )
+        if solution is None:
+            return None
+        q = solution.q
+        if not float(np.linalg.norm(q - q_ref)) < 0.5 * solution.separation:
+            return None
+        if not self.robot.within_limits(q) or not self._reaches(q, target, tolerance):
+            return None
+        return q
 
 
 BRANCH_FLAGS = ("shoulder", "elbow", "wrist")

@@ -17,6 +17,7 @@ from pydantic import ValidationError
 
 from paci_cli.errors import Diagnostic, PlanFileError
 from paci_cli.io import InputError, atomic_write_text, read_bytes_bounded
+from paci_cli.plan.canonical import dumps_plan
 from paci_cli.plan.checks import PlanInvalid, validate_plan
 from paci_cli.plan.model import PLAN_FORMAT, PLAN_VERSION, Plan
 
@@ -27,7 +28,7 @@ BUILTIN_PREFIX = "paci:robots/"
 
 
 def _canonical(data: dict[str, Any]) -> str:
-    return json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return dumps_plan(data)  # json.dumps(data, sort_keys=True, separators=(",", ":")), faster
 
 
 def content_hash(data: dict[str, Any]) -> str:
@@ -80,17 +81,40 @@ def _localized(data: dict[str, Any]) -> dict[str, Any]:
     return {**data, "robot": {**robot, "description": {**description, "base_dir": str(folder)}}}
 
 
+_HASH_KEY = "content_sha256"
+
+
+def _sealed_text(plan: Plan) -> tuple[str, str]:
+    """The plan file's text and its ``content_sha256``, from one canonical serialisation.
+
+    The key ``content_sha256`` sorts before every other top-level key, so the file is the
+    canonical body with that one entry spliced in at the front: the same bytes as
+    serialising the sealed data again.
+    """
+    data = _portable(plan.model_dump(mode="json"))
+    data.pop(_HASH_KEY, None)
+    body = _canonical(data)
+    digest = hashlib.sha256(body.encode()).hexdigest()
+    if not data or min(data) < _HASH_KEY:  # pragma: no cover - the Plan model's keys sort after
+        data[_HASH_KEY] = digest
+        return _canonical(data) + "\n", digest
+    return f'{{"{_HASH_KEY}":"{digest}",{body[1:]}\n', digest
+
+
 def seal(plan: Plan) -> Plan:
     """Return the plan with its ``content_sha256`` filled in (over its portable form)."""
-    data = _portable(plan.model_dump(mode="json"))
-    return plan.model_copy(update={"content_sha256": content_hash(data)})
+    return plan.model_copy(update={_HASH_KEY: _sealed_text(plan)[1]})
 
 
-def write_plan(plan: Plan, path: Path) -> None:
-    """Write a sealed, portable plan atomically (a reader never sees a partial file)."""
-    data = _portable(plan.model_dump(mode="json"))
-    data["content_sha256"] = content_hash(data)
-    atomic_write_text(path, _canonical(data) + "\n")
+def write_plan(plan: Plan, path: Path) -> Plan:
+    """Write a sealed, portable plan atomically (a reader never sees a partial file).
+
+    Returns:
+        The plan with its ``content_sha256`` filled in (what :func:`seal` returns).
+    """
+    text, digest = _sealed_text(plan)
+    atomic_write_text(path, text)
+    return plan.model_copy(update={_HASH_KEY: digest})
 
 
 def _problem(

@@ -97,7 +97,8 @@ class RobotDescription(BaseModel):
 def _load_builtin(folder: str) -> RobotDescription:
     import yaml  # local: only on the path that needs it
 
-    data = yaml.safe_load((ROBOTS_DIR / folder / f"{folder}.yaml").read_text(encoding="utf-8"))
+    text = (ROBOTS_DIR / folder / f"{folder}.yaml").read_text(encoding="utf-8")
+    data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # libyaml
     return RobotDescription.model_validate({**data, "base_dir": str(ROBOTS_DIR / folder)})
 
 

@@ -138,12 +138,15 @@ def finish(job: SegmentJob, path: FloatArray, loc: Loc, verify: bool = True) -> 
 
 
 def trajectory_ref(planned: PlannedSegment, step: float) -> TrajectoryRef:
-    """A planned trajectory as plan-file data (rounded to 1e-9)."""
+    """A planned trajectory as plan-file data (rounded to 1e-9).
+
+    The arrays are checked here (finite, one row per time) so that the model is built
+    without validating each of its numbers again.
+    """
     tr = planned.trajectory
-    return TrajectoryRef(
-        step=step,
-        t=np.round(tr.t, 9).tolist(),
-        q=np.round(tr.q, 9).tolist(),
-        qd=np.round(tr.qd, 9).tolist(),
-        qdd=np.round(tr.qdd, 9).tolist(),
-    )
+    arrays = [np.round(a, 9) for a in (tr.t, tr.q, tr.qd, tr.qdd)]
+    n = len(arrays[0])
+    if not all(np.isfinite(a).all() and len(a) == n for a in arrays) or arrays[1].ndim != 2:
+        raise ValueError("a trajectory must be finite, with one configuration per time")
+    t, q, qd, qdd = (a.tolist() for a in arrays)
+    return TrajectoryRef.model_construct(step=float(step), t=t, q=q, qd=qd, qdd=qdd)
