@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, replace
-from typing import NamedTuple, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
@@ -12,6 +13,9 @@ from paci_cli.human.trace import HumanTrace
 from paci_cli.kin.collision import CapsuleSet
 
 EMPTY = CapsuleSet(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0))
+
+NOISE_BLOCK = 32
+"""Sensor samples whose noise generators are made at once (32 samples: 6.4 s at 5 Hz)."""
 
 
 class SensorReading(NamedTuple):
@@ -156,22 +160,46 @@ class EmulatedSensor:
         if self._cached is not None and self._cached.sample == k:
             return self._cached
         stamp = k / o.rate
-        rng = np.random.default_rng([o.seed, k])
+        # the parts' rows as lists (bisect on floats is numpy's searchsorted, cheaper), once
+        lists: tuple[object, list[tuple[str, list[float], Any, Any, Any]]] | None
+        lists = getattr(self, "_lists", None)
+        if lists is None or lists[0] is not self._tracks:
+            rows = [(n, a.tolist(), b, c, d) for n, (a, b, c, d) in self._tracks.items()]
+            lists = self._lists = (self._tracks, rows)
         names: list[str] = []
         starts, ends, radii = [], [], []
         fault = None
-        for name, (times, s, e, r) in self._tracks.items():
-            i = int(np.searchsorted(times, stamp + 1e-9, side="right")) - 1
+        for name, times, s, e, r in lists[1]:
+            i = bisect.bisect_right(times, stamp + 1e-9) - 1
             if i < 0:
                 continue
             if o.stale_after is not None and stamp - times[i] > o.stale_after and fault is None:
                 fault = f"part '{name}' not refreshed for {stamp - times[i]:.2f} s"
             names.append(name)
-            jitter = rng.uniform(-o.noise, o.noise, 6) if o.noise > 0 else np.zeros(6)
-            starts.append(s[i] + jitter[:3])
-            ends.append(e[i] + jitter[3:])
+            starts.append(s[i])
+            ends.append(e[i])
             radii.append(r[i])
-        capsules = CapsuleSet(np.array(starts), np.array(ends), np.array(radii)) if names else EMPTY
+        if names and o.noise > 0:
+            # every sample has its own generator (seed, k), so a sample's noise never depends
+            # on which samples were read before; generators are made per block of samples
+            # (their set-up is most of the cost), and one draw of 6 per part gives the same
+            # numbers as one draw per part
+            block: tuple[int, list[Any]] | None = getattr(self, "_noise", None)
+            if block is None or not block[0] <= k < block[0] + len(block[1]):
+                first = k
+                draws = [
+                    np.random.default_rng([o.seed, first + j]).uniform(
+                        -o.noise, o.noise, 6 * len(lists[1])
+                    )
+                    for j in range(NOISE_BLOCK)
+                ]
+                block = self._noise = (first, draws)
+            jitter = block[1][k - block[0]][: 6 * len(names)].reshape(-1, 6)
+            start_array = np.array(starts) + jitter[:, :3]
+            end_array = np.array(ends) + jitter[:, 3:]
+        else:  # + 0.0 as the noise-free draw always did (a -0.0 end is sensed as 0.0)
+            start_array, end_array = np.array(starts) + 0.0, np.array(ends) + 0.0
+        capsules = CapsuleSet(start_array, end_array, np.array(radii)) if names else EMPTY
         reading = SensorReading(k, stamp, tuple(names), capsules, fault)
         self._cached = reading
         self._valid_from = k / o.rate + o.latency - 1e-9 / o.rate

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -153,14 +154,18 @@ class CapsuleSet:
     radii: FloatArray
 
 
+_Z = np.array([0.0, 0.0, 1.0])
+_EYE = np.eye(3)
+
+
 def _capsule_placement(start: FloatArray, end: FloatArray) -> tuple[pin.SE3, float]:
+    """The pose of a capsule from ``start`` to ``end`` (local z along it) and its length [m]."""
     axis = end - start
-    length = float(np.linalg.norm(axis))
+    length = math.sqrt(float(axis.dot(axis)))  # np.linalg.norm's own arithmetic, less overhead
     centre = (start + end) / 2.0
     if length < 1e-12:
-        return pin.SE3(np.eye(3), centre), 0.0
-    z = axis / length
-    rotation = pin.Quaternion.FromTwoVectors(np.array([0.0, 0.0, 1.0]), z).matrix()
+        return pin.SE3(_EYE, centre), 0.0
+    rotation = pin.Quaternion.FromTwoVectors(_Z, axis / length).matrix()
     return pin.SE3(rotation, centre), length
 
 
@@ -235,12 +240,14 @@ class DistanceQuery:
             return
         if count != self._slots:
             self._allocate(count)
-        for k in range(count):
-            placement, length = _capsule_placement(capsules.starts[k], capsules.ends[k])
+        objects = self.geometry.geometryObjects
+        starts, ends = capsules.starts, capsules.ends
+        for k, radius in enumerate(np.asarray(capsules.radii, dtype=float).tolist()):
+            placement, length = _capsule_placement(starts[k], ends[k])
             shape = self._shapes[k]
-            shape.radius = float(capsules.radii[k])
+            shape.radius = radius
             shape.halfLength = length / 2.0
-            self.geometry.geometryObjects[self._base + k].placement = placement
+            objects[self._base + k].placement = placement
 
     def distance(self, q: FloatArray) -> float:
         """Smallest signed distance [m] to the capsules set last; +inf with none."""

@@ -70,6 +70,11 @@ class Follower:
         self._index: int | None = 0
         """Sample index of τ while τ is on a sample, else None."""
         self._q = reference.q
+        self._row: int | None = None
+        """Sample index whose position the last command holds (a full-speed step), else None."""
+        self._row_velocity = False
+        """True when the last command's velocity is also the samples' own difference there."""
+        self._differences: tuple[float, FloatArray, FloatArray] | None = None
         if initial is None:
             start = reference.q[0].copy()
             initial = Command(start, np.zeros_like(start), np.zeros_like(start))
@@ -155,9 +160,19 @@ class Follower:
         if on_samples and target == dt and abs(self._advance - dt) < 1e-12:
             # full speed on the plan's own samples: the plan keeps the limits itself
             advance = dt
+            row = index
             index = min(index + 1, self._n - 1)  # type: ignore[operator]
             q = self._q[index]
             self.tau = index * self._step
+            if row == self._row and index == row + 1:  # type: ignore[operator]
+                return self._sample_step(index, dt, previous)
+            self._row, self._row_velocity = index, False
+            self._index = index
+            self._advance = advance
+            self.sigma = 1.0
+            v = (q - previous.q) / dt
+            self.last = Command(q, v, (v - previous.qd) / dt)
+            return self.last
         elif target == self._advance == 0.0 and not previous.qd.any():
             advance, q = 0.0, previous.q  # at rest and staying so
         else:
@@ -168,9 +183,34 @@ class Follower:
             index = nearest if abs(x - nearest) < 1e-9 else None
             if index is not None:
                 self.tau = index * self._step
+        self._row, self._row_velocity = None, False
         self._index = index
         self._advance = advance
         self.sigma = advance / dt
         v = (q - previous.q) / dt
         self.last = Command(q, v, (v - previous.qd) / dt)
+        return self.last
+
+    def _sample_step(self, index: int, dt: float, previous: Command) -> Command:
+        """A full-speed step from sample ``index - 1`` to ``index`` (the common cycle).
+
+        The finite differences of consecutive samples are computed once per reference,
+        vectorised (element by element the same arithmetic, so the same bits as one by one).
+        """
+        differences = self._differences
+        if differences is None or differences[0] != dt:
+            q_ = self._q
+            v = np.zeros_like(q_)
+            v[1:] = (q_[1:] - q_[:-1]) / dt
+            a = np.zeros_like(q_)
+            a[2:] = (v[2:] - v[1:-1]) / dt
+            differences = self._differences = (dt, v, a)
+        _, velocities, accelerations = differences
+        v = velocities[index]
+        a = accelerations[index] if self._row_velocity else (v - previous.qd) / dt
+        self._row, self._row_velocity = index, True
+        self._index = index
+        self._advance = dt
+        self.sigma = 1.0
+        self.last = Command(self._q[index], v, a)
         return self.last

@@ -1,7 +1,9 @@
 """The run directory: events.jsonl, telemetry.csv, sensed.csv and summary.json (DESIGN §5).
 
-Files grow in a hidden staging folder beside the run directory as the run goes (flushed every
-``flush_every`` cycles). When the run ends the summary is written there too, and the whole
+Files grow in a hidden staging folder beside the run directory as the run goes: telemetry rows
+and sensor samples are buffered as numbers and formatted and written in bulk every
+``flush_every`` cycles (formatting is most of a recorder's cost; off the control cycle it does
+not set its latency). When the run ends the summary is written there too, and the whole
 folder takes the place of the run directory with one rename (the previous run is renamed aside
 first and removed only after). So at every moment the run directory holds either the previous
 run or the new one, whole: a SIGKILL or Ctrl-C at any point never mixes two runs, and a run
@@ -19,6 +21,8 @@ import shutil
 import tempfile
 from pathlib import Path
 from typing import Any, TextIO
+
+import numpy as np
 
 from paci_cli.io import (
     STAGING,
@@ -44,6 +48,12 @@ def _json_value(value: Any) -> Any:
         return None
     return value
 
+
+_Row = tuple[float, str, str, dict[str, float], float, float, float, list[float]]
+"""A buffered telemetry row: time, segment, controller, costs, separation, progress, rate, q."""
+
+_SENSED = "," + ",".join(["%.4f"] * 7) + "\n"
+"""A sensed.csv row after its time and part name: both ends [m] and the radius [m]."""
 
 RUN_FILES = frozenset({"summary.json", "events.jsonl", "telemetry.csv", "sensed.csv"})
 """What a run directory holds; a folder with anything else is never replaced."""
@@ -117,25 +127,29 @@ class RunRecorder:
         self.sensed.write("time,part,x1,y1,z1,x2,y2,z2,radius\n")
         self.flush_every = flush_every
         self.cycles = 0
-        self._rows: list[str] = []
-        self._formats: dict[tuple[tuple[str, ...], bool, int], str] = {}
+        self._rows: list[_Row] = []
+        self._samples: list[tuple[float, tuple[str, ...], list[list[float]]]] = []
+        self._heads: dict[tuple[tuple[str, ...], bool], tuple[str, tuple[str, ...]]] = {}
+        self._tail = ",".join(["%.9f"] * len(joint_names)) + "\n"
+        self._last_q: list[float] | None = None
+        self._last_q_text = ""
 
     def event(self, record: dict[str, Any]) -> None:
         """Append one event (a JSON object per line)."""
         clean = {k: _json_value(v) for k, v in record.items()}
         self.events.write(json.dumps(clean, separators=(",", ":")) + "\n")
 
-    def _format(self, present: tuple[str, ...], separation_known: bool, joints: int) -> str:
-        key = (present, separation_known, joints)
-        fmt = self._formats.get(key)
-        if fmt is None:
-            costs = ",".join("%.6g" if c in present else "" for c in self.cost_columns)
+    def _head(self, costs: tuple[str, ...], separation_known: bool) -> tuple[str, tuple[str, ...]]:
+        """The format of a row's columns before the joints, and the cost columns it fills."""
+        key = (costs, separation_known)
+        head = self._heads.get(key)
+        if head is None:
+            present = tuple(c for c in self.cost_columns if c in costs)
+            text = ",".join("%.6g" if c in present else "" for c in self.cost_columns)
             sep = "%.5f" if separation_known else ""
-            # joints to 1e-9 rad, so that the finite differences of the commanded positions
-            # (the accelerations a drive sees) are not swamped by rounding
-            fmt = f"%.3f,%s,%s,{costs},{sep},%.4f,%.4f," + ",".join(["%.9f"] * joints) + "\n"
-            self._formats[key] = fmt
-        return fmt
+            head = f"%.3f,%s,%s,{text},{sep},%.4f,%.4f,", present
+            self._heads[key] = head
+        return head
 
     def cycle(
         self,
@@ -148,27 +162,68 @@ class RunRecorder:
         rate: float,
         q: Any,
     ) -> None:
-        """Append one telemetry row (formatted with a cached format string)."""
-        present = tuple(c for c in self.cost_columns if c in costs)
-        known = not math.isinf(separation)
-        fmt = self._format(present, known, len(q))
-        values: list[Any] = [t, segment, controller, *(costs[c] for c in present)]
-        if known:
-            values.append(separation)
-        values += [progress, rate, *q.tolist()]
-        self._rows.append(fmt % tuple(values))
+        """Buffer one telemetry row as numbers; rows are formatted in bulk when flushed.
+
+        Args:
+            t: time [s].
+            segment: the segment's id.
+            controller: the active controller.
+            costs: each controller's cost (copied).
+            separation: robot-human distance [m] (inf: nobody sensed).
+            progress: fraction of the path done [0, 1].
+            rate: path rate σ [-].
+            q: the commanded joints [rad].
+        """
+        self._rows.append(
+            (t, segment, controller, dict(costs), separation, progress, rate, q.tolist())
+        )
         self.cycles += 1
         if self.cycles % self.flush_every == 0:
             self.flush()
 
+    def _format_rows(self) -> str:
+        """The buffered rows as telemetry.csv text (joints to 1e-9 rad, see below)."""
+        out: list[str] = []
+        append = out.append
+        head_of = self._head
+        tail = self._tail
+        last_q, last_text = self._last_q, self._last_q_text
+        for t, segment, controller, costs, separation, progress, rate, q in self._rows:
+            known = not math.isinf(separation)
+            head, present = head_of(tuple(costs), known)
+            values: list[Any] = [t, segment, controller]
+            values += [costs[c] for c in present]
+            if known:
+                values.append(separation)
+            values.append(progress)
+            values.append(rate)
+            # joints to 1e-9 rad, so that the finite differences of the commanded positions
+            # (the accelerations a drive sees) are not swamped by rounding; a robot at rest
+            # repeats its row, formatted once
+            if q != last_q:
+                last_q, last_text = q, tail % tuple(q)
+            append(head % tuple(values) + last_text)
+        self._last_q, self._last_q_text = last_q, last_text
+        self._rows.clear()
+        return "".join(out)
+
     def sample(self, t: float, names: tuple[str, ...], capsules: Any) -> None:
         """Record a new sensor sample as the robot saw it (noise included)."""
-        for k, name in enumerate(names):
-            a, b = capsules.starts[k], capsules.ends[k]
-            self.sensed.write(
-                f"{t:.3f},{name},{a[0]:.4f},{a[1]:.4f},{a[2]:.4f},"
-                f"{b[0]:.4f},{b[1]:.4f},{b[2]:.4f},{capsules.radii[k]:.4f}\n"
+        if names:
+            values = np.hstack(
+                [capsules.starts, capsules.ends, np.asarray(capsules.radii).reshape(-1, 1)]
             )
+            self._samples.append((t, names, values.tolist()))
+
+    def _format_samples(self) -> str:
+        """The buffered samples as sensed.csv text."""
+        out = []
+        for t, names, rows in self._samples:
+            stamp = f"{t:.3f},"
+            for name, row in zip(names, rows, strict=True):
+                out.append(stamp + name + _SENSED % tuple(row))
+        self._samples.clear()
+        return "".join(out)
 
     def flush(self) -> None:
         """Write the buffered rows and events to the partial files.
@@ -177,8 +232,8 @@ class RunRecorder:
             OutputError: the disk is full or the folder went away (a sentence, exit 1).
         """
         try:
-            self.telemetry.write("".join(self._rows))
-            self._rows.clear()
+            self.telemetry.write(self._format_rows())
+            self.sensed.write(self._format_samples())
             self.telemetry.flush()
             self.events.flush()
             self.sensed.flush()
