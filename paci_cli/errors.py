@@ -74,6 +74,7 @@ CODES: dict[str, str] = {
     "sweep-resume": "`sweep --resume` on a folder made by another sweep (grid, seed, plan, ...)",
     "sweep-results": "a sweep's results.csv that is damaged or holds rows of another sweep",
     "angle-units": "angles that look written in the other unit (radians in a degrees file)",
+    "unknown-predictor": "a predictor of the human's motion that is not registered",
 }
 
 

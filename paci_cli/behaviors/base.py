@@ -8,7 +8,7 @@ control rate).
 
 from __future__ import annotations
 
-from typing import ClassVar, NamedTuple
+from typing import Annotated, ClassVar, NamedTuple
 
 from pydantic import Field, field_validator
 from pydantic_core import PydanticCustomError
@@ -16,6 +16,9 @@ from pydantic_core import PydanticCustomError
 from paci_cli.formats.common import NonNegativeFloat, PlanningBudget, PositiveFloat, StrictModel
 from paci_cli.formats.distances import SafetyDistances
 from paci_cli.registry import did_you_mean
+
+Horizon = Annotated[float, Field(ge=0.0, le=10.0, allow_inf_nan=False)]
+"""How far ahead the predicted separation looks [s] (0: no prediction)."""
 
 
 class Cost(NamedTuple):
@@ -52,6 +55,12 @@ class BehaviorSpec(StrictModel):
     replan_budget: PlanningBudget | None = None
     """Validity checks one online replan/reconnect attempt may spend [-] (else the default)."""
     costs: dict[str, CostOverride] = Field(default_factory=dict)
+    predictor: str | None = None
+    """Predictor of the human's motion for this segment's distances (else the default); the
+    task model checks the name against the registered predictors."""
+    horizon: Horizon | None = None
+    """[s]: distances are the minimum over the predicted motion this far ahead (else the
+    default)."""
 
     controllers: ClassVar[tuple[str, ...]] = ()
     default_costs: ClassVar[dict[str, Cost]] = {}
@@ -91,6 +100,13 @@ class BehaviorSpec(StrictModel):
             self.inflation_radius if self.inflation_radius is not None else defaults.inflation,
             self.emergency_distance if self.emergency_distance is not None else defaults.emergency,
             self.alert_distance if self.alert_distance is not None else defaults.alert,
+        )
+
+    def prediction(self, predictor: str, horizon: float) -> tuple[str, float]:
+        """This behaviour's predictor and horizon [s], falling back to the given defaults."""
+        return (
+            self.predictor if self.predictor is not None else predictor,
+            self.horizon if self.horizon is not None else horizon,
         )
 
     def cost_table(self) -> dict[str, Cost]:

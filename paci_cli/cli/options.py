@@ -1,4 +1,4 @@
-"""Options several commands share, declared once: the online planner's budget and latency."""
+"""Options several commands share, declared once: online planning, prediction of the human."""
 
 from __future__ import annotations
 
@@ -34,3 +34,25 @@ def planning_latency(text: str) -> float | None:
         raise UserError(
             message, [Diagnostic("--planning-latency", 0, 0, "run-option", message)]
         ) from None
+
+
+Predict = Annotated[
+    str | None,
+    typer.Option(
+        "--predict",
+        help="Predictor of the human's motion for every segment: none, constant_velocity, "
+        "kalman (default: each segment's own, from the task).",
+        metavar="MODEL",
+        show_default=False,
+    ),
+]
+
+Horizon = Annotated[
+    float | None,
+    typer.Option(
+        "--horizon",
+        help="Decide on the minimum separation predicted this far ahead [s] for every "
+        "segment (0: as sensed; default: each segment's own).",
+        show_default=False,
+    ),
+]

@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from paci_cli.cli.boundary import boundary
-from paci_cli.cli.options import PlanningBudget, PlanningLatency
+from paci_cli.cli.options import Horizon, PlanningBudget, PlanningLatency, Predict
 from paci_cli.cli.options import planning_latency as parse_planning_latency
 
 
@@ -52,6 +52,8 @@ def run(
     seed: Annotated[int, typer.Option(help="Seed of the sensor noise and online planners.")] = 0,
     planning_budget: PlanningBudget = None,
     planning_latency: PlanningLatency = "model",
+    predict: Predict = None,
+    horizon: Horizon = None,
     backend: Annotated[
         str, typer.Option(help="Robot backend (paci kinds lists them with their options).")
     ] = "sim",
@@ -91,6 +93,7 @@ def run(
     """Execute a plan against a human trace (or an empty cell); write the run directory."""
     from paci_cli.api import run_plan_files
     from paci_cli.cli.render_run import print_run_table
+    from paci_cli.human.prediction.separation import override_of
     from paci_cli.human.sensor import sensor_options
     from paci_cli.plan.io import check_plan_file_fresh
     from paci_cli.run.loop import RunOptions
@@ -115,6 +118,7 @@ def run(
         confirm_after=confirm_after,
         online_planning=OnlinePlanning(latency=parse_planning_latency(planning_latency)),
         planning_budget=planning_budget,
+        prediction=override_of(predict, horizon),
     )
     sensor = sensor_options(sensor_rate, sensor_noise, sensor_latency, stale_after, seed)
     from rich.console import Console

@@ -67,6 +67,7 @@ def _segment_seed(seed: int, index: int, salt: int = 0) -> int:
 def _behavior_ref(spec: BehaviorSpec, loaded: LoadedTask) -> BehaviorRef:
     d = loaded.task.defaults
     distances = spec.distances(d.distances)
+    predictor, horizon = spec.prediction(d.predictor, d.horizon)
     return BehaviorRef(
         kind=spec.kind,
         controllers=list(spec.controllers),
@@ -79,6 +80,8 @@ def _behavior_ref(spec: BehaviorSpec, loaded: LoadedTask) -> BehaviorRef:
         emergency_distance=distances.emergency,
         alert_distance=distances.alert,
         replan_budget=spec.replan_budget or d.replan_budget,
+        predictor=predictor,
+        horizon=horizon,
     )
 
 

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, SerializerFunctionWrapHandler, model_serializer
 
 from paci_cli.formats.distances import SafetyDistances
 
@@ -107,6 +107,21 @@ class BehaviorRef(_Model):
     alert_distance: float
     replan_budget: int = 2_000
     """Validity checks one online planning attempt may spend [-]."""
+    predictor: str = "none"
+    """Predictor of the human's motion the distances are measured on (``none``: as sensed)."""
+    horizon: float = 0.0
+    """How far ahead the predicted separation looks [s] (0: no prediction)."""
+
+    @model_serializer(mode="wrap")
+    def _without_unused_prediction(self, handler: SerializerFunctionWrapHandler) -> Any:
+        """Leave the prediction fields out while unused: plans without one keep their bytes."""
+        data = handler(self)
+        if isinstance(data, dict):
+            if data.get("predictor") == "none":
+                data.pop("predictor")
+            if data.get("horizon") == 0.0:
+                data.pop("horizon")
+        return data
 
     @property
     def distances(self) -> SafetyDistances:

@@ -8,9 +8,12 @@ give the same bytes on any machine and under any load. The committed JSON Schema
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, SerializerFunctionWrapHandler, model_serializer
+
+if TYPE_CHECKING:
+    from paci_cli.human.prediction.separation import PredictionOverride
 
 RUN_SUMMARY_FORMAT: Literal["paci-run"] = "paci-run"
 RUN_SUMMARY_VERSION = 2
@@ -110,6 +113,57 @@ class PlanningSummary(_Model):
     latency: float | Literal["model"]
 
 
+class PartPredictionError(_Model):
+    """How far one part's forecasts were from where it was sensed a horizon later [m].
+
+    Attributes:
+        part: the body part. samples: forecasts scored. mean, rms, max: of the error, the mean
+            distance of the two predicted capsule ends from the sensed ones [m]. hold_mean: the
+            mean error of holding the part where it was instead (no prediction) [m].
+    """
+
+    part: str
+    samples: int
+    mean: float
+    rms: float
+    max: float
+    hold_mean: float
+
+
+class PredictorError(_Model):
+    """The forecasts of one predictor at one horizon [s], scored per part."""
+
+    predictor: str
+    horizon: float
+    parts: list[PartPredictionError]
+
+
+class PredictionSummary(_Model):
+    """Predicted human motion over the run (docs/prediction.md).
+
+    Attributes:
+        predict, horizon: ``--predict`` and ``--horizon`` [s] when given (they replace every
+            segment's own); ``None``: the plan's. errors: per (predictor, horizon) in use.
+    """
+
+    predict: str | None
+    horizon: float | None
+    errors: list[PredictorError]
+
+    @classmethod
+    def of(
+        cls, override: PredictionOverride | None, errors: list[dict[str, Any]]
+    ) -> PredictionSummary | None:
+        """The summary of a run that predicted; ``None`` when no segment did."""
+        if not errors:
+            return None
+        return cls(
+            predict=override.predictor if override else None,
+            horizon=override.horizon if override else None,
+            errors=[PredictorError.model_validate(e) for e in errors],
+        )
+
+
 class RunSummary(_Model):
     """``summary.json``: the outcome of a run.
 
@@ -120,7 +174,8 @@ class RunSummary(_Model):
         seed: of the sensor noise and online planners. plan: what ran.
         behavior_overrides: ``--behavior`` per segment id. confirm_after: [s] or None.
         sensor: the sensor settings used. segments: one entry per segment that started.
-        planning: online planning over the run.
+        planning: online planning over the run. prediction: the predicted human motion and
+            its error, when a segment predicted (absent from the file otherwise).
     """
 
     format: Literal["paci-run"] = RUN_SUMMARY_FORMAT
@@ -138,6 +193,15 @@ class RunSummary(_Model):
     sensor: dict[str, Any] = Field(default_factory=dict)
     segments: list[SegmentSummary]
     planning: PlanningSummary
+    prediction: PredictionSummary | None = None
+
+    @model_serializer(mode="wrap")
+    def _without_unused_prediction(self, handler: SerializerFunctionWrapHandler) -> Any:
+        """Leave ``prediction`` out of runs that did not predict: their files keep their bytes."""
+        data = handler(self)
+        if isinstance(data, dict) and data.get("prediction", 0) is None:
+            data.pop("prediction")
+        return data
 
     @property
     def exit_code(self) -> int:

@@ -21,12 +21,20 @@ from typing import Any
 import numpy as np
 
 from paci_cli.backends.base import RobotBackend
+from paci_cli.human.prediction.separation import PredictedSeparation, PredictionSetting, resolve
 from paci_cli.human.sensor import Sensor, SensorOptions, SensorReading
 from paci_cli.human.trace import HumanTrace
 from paci_cli.kin.collision import CollisionWorld, DistanceQuery, ObstacleShape
 from paci_cli.kin.robot import RobotModel
 from paci_cli.plan.model import Plan
-from paci_cli.results.summary import PlanningSummary, PlanRef, RunSummary, SegmentSummary, Status
+from paci_cli.results.summary import (
+    PlanningSummary,
+    PlanRef,
+    PredictionSummary,
+    RunSummary,
+    SegmentSummary,
+    Status,
+)
 from paci_cli.run.alarm import Alarm
 from paci_cli.run.context import RunContext
 from paci_cli.run.follower import Command
@@ -107,6 +115,11 @@ class OnlineRun:
             options.max_time if options.max_time is not None else 10 * self.nominal + 60.0
         )
         self.query = DistanceQuery(robot, PAYLOAD_RADIUS)
+        # prediction (docs/prediction.md): the segments decide on the separation predicted
+        settings = [resolve(s.behavior, options.prediction) for s in plan.segments]
+        self.prediction = PredictedSeparation(self.query, sensor.noise, settings)
+        self.setting = PredictionSetting()
+        self.predicted: float | None = None
         self.alarm = Alarm(backend)
         self.pending_confirms = sorted(confirms)
         self.first_estop = min(estops) if estops else math.inf
@@ -126,6 +139,7 @@ class OnlineRun:
         if ref.id in self.options.behaviors:
             behavior = override_behavior(behavior, self.options.behaviors[ref.id])
         run = SegmentRun(self.context, ref, behavior, now, previous)
+        self.setting = resolve(behavior, self.options.prediction)
         if self.failsafe_reason is not None:
             run.enter_failsafe(now)
         self.context.emit(
@@ -147,9 +161,15 @@ class OnlineRun:
         if reading.sample != self.last_sample:
             self.query.set_capsules(reading.capsules)
             self.last_sample = reading.sample
+            self.prediction.observe(reading)
             for observer in self.observers:
                 observer.sample(t, reading)
-        return reading, self.query.distance(self.backend.read_state())
+        q = self.backend.read_state()
+        distance = self.query.distance(q)
+        self.predicted = (
+            self.prediction.distance(self.setting, q, distance) if self.setting.active else None
+        )
+        return reading, distance
 
     def guard(self, t: float, reading: SensorReading, distance: float) -> None:
         """Hand control to the fail-safe on an emergency (once)."""
@@ -199,7 +219,7 @@ class OnlineRun:
 
     def act(self, t: float, distance: float) -> Command:
         """Costs, switching, the active controller, the motion; command the backend."""
-        command = self.current.step(t, self.step, distance)
+        command = self.current.step(t, self.step, distance, self.predicted)
         self.backend.write_command(command.q, command.qd)
         self.alarm.update(t, self.current, distance)
         for observer in self.observers:
@@ -311,6 +331,7 @@ class OnlineRun:
                 budget=self.options.planning_budget or "per segment",
                 latency="model" if latency is None else latency,
             ),
+            prediction=PredictionSummary.of(self.options.prediction, self.prediction.summary()),
         )
         self.context.emit("run_end", end_time, current.segment.id, status=status, reason=reason)
         for observer in self.observers:

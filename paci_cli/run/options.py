@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from paci_cli.human.prediction.separation import PredictionOverride
 from paci_cli.run.replanning import OnlinePlanning
 
 
@@ -27,6 +28,8 @@ class RunOptions:
         confirm_after: an emulated operator who confirms every wait this long after it
             starts [s] (the trace's confirm events are then not used); ``None``: the k-th
             confirm of the trace ends the k-th wait (at once if it came before the wait).
+        prediction: ``--predict`` / ``--horizon``, replacing every segment's own predictor and
+            horizon; ``None``: the plan's.
     """
 
     rate: float = 100.0
@@ -37,6 +40,7 @@ class RunOptions:
     planning_budget: int | None = None
     wait_for_enter: Callable[[str], None] | None = None
     confirm_after: float | None = None
+    prediction: PredictionOverride | None = None
 
     def __post_init__(self) -> None:
         if not 1.0 <= self.rate <= 10_000.0:

@@ -305,9 +305,15 @@ class SegmentRun:
             return self.confirmed
         return self.follower.done
 
-    def step(self, t: float, dt: float, distance: float) -> Command:
-        """One control cycle: costs, switching, the active controller, the motion."""
+    def step(self, t: float, dt: float, distance: float, predicted: float | None = None) -> Command:
+        """One control cycle: costs, switching, the active controller, the motion.
+
+        ``distance`` is the sensed separation [m]; ``predicted``, when given, the minimum
+        separation over the segment's prediction horizon [m], which the costs and the
+        controllers then decide on (docs/prediction.md).
+        """
         self.stats.min_separation = min(self.stats.min_separation, distance)
+        sensed, distance = distance, (distance if predicted is None else predicted)
         self._evaluate(distance, self.stats.delay)
         self._switch(t)
         controller = self.controllers[self.active_name]
@@ -321,8 +327,14 @@ class SegmentRun:
             if not self.obstacle_stopped:
                 self.obstacle_stopped = True
                 self.stats.stops += 1
-                shown = None if math.isinf(distance) else round(distance, 4)
-                self.emit("stop", t, controller=self.active_name, distance=shown)
+                shown = None if math.isinf(sensed) else round(sensed, 4)
+                if predicted is None:
+                    self.emit("stop", t, controller=self.active_name, distance=shown)
+                else:
+                    ahead = None if math.isinf(predicted) else round(predicted, 4)
+                    self.emit(
+                        "stop", t, controller=self.active_name, distance=shown, predicted=ahead
+                    )
         elif self.obstacle_stopped and not at_rest:
             self.obstacle_stopped = False
             self.emit("resume", t, controller=self.active_name)

@@ -5,9 +5,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 
 from pydantic import Field, field_validator
+from pydantic_core import PydanticCustomError
 
 from paci_cli.behaviors import BEHAVIORS
-from paci_cli.behaviors.base import BehaviorSpec
+from paci_cli.behaviors.base import BehaviorSpec, Horizon
 from paci_cli.formats.common import (
     FiniteFloat,
     Identifier,
@@ -90,6 +91,26 @@ def _behavior_union() -> Any:
     return Annotated[Union[members], Field(discriminator="kind")]  # noqa: UP007
 
 
+def _known_predictor(name: str, key: str | None = None) -> str:
+    """Refuse a predictor name no module registers (``key``: the field, for a nested check)."""
+    from paci_cli.human.prediction import PREDICTORS
+    from paci_cli.registry import did_you_mean
+
+    if name in PREDICTORS:
+        return name
+    close = did_you_mean(name, PREDICTORS.kinds())
+    raise PydanticCustomError(
+        "unknown-predictor",
+        "unknown predictor '{name}' (known: {known})",
+        {
+            "name": name,
+            "known": ", ".join(PREDICTORS.kinds()),
+            "hint": f"did you mean '{close}'?" if close else None,
+            **({"key": key} if key else {}),
+        },
+    )
+
+
 TechniqueUnion = _technique_union()
 BehaviorUnion = _behavior_union()
 
@@ -121,6 +142,24 @@ class Defaults(StrictModel):
     else:
         connection_behavior: BehaviorUnion | None = None
     """Behaviour of inserted connection segments; by default that of the next segment."""
+    predictor: str = "none"
+    """Predictor of the human's motion the distances are measured on: ``none`` (as sensed),
+    ``constant_velocity``, ``kalman`` (or one a package adds); see docs/prediction.md."""
+    horizon: Horizon = 0.0
+    """[s]: switching and stop decisions use the minimum separation over the predicted motion
+    this far ahead (0: the sensed separation, as without prediction)."""
+
+    @field_validator("predictor")
+    @classmethod
+    def _predictor(cls, name: str) -> str:
+        return _known_predictor(name)
+
+    @field_validator("connection_behavior")
+    @classmethod
+    def _connection_predictor(cls, value: BehaviorSpec | None) -> BehaviorSpec | None:
+        if value is not None and value.predictor is not None:
+            _known_predictor(value.predictor, "predictor")
+        return value
 
     @field_validator("connection_behavior", mode="before")
     @classmethod
@@ -150,6 +189,13 @@ class Segment(StrictModel):
     def _shorthand(cls, value: Any) -> Any:
         """Accept ``behavior: limited_time_stop`` for ``behavior: {kind: limited_time_stop}``."""
         return {"kind": value} if isinstance(value, str) else value
+
+    @field_validator("behavior")
+    @classmethod
+    def _behavior_predictor(cls, value: BehaviorSpec) -> BehaviorSpec:
+        if value.predictor is not None:
+            _known_predictor(value.predictor, "predictor")
+        return value
 
 
 class Task(StrictModel):
