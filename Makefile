@@ -75,9 +75,12 @@ typecheck: $(STAMP)
 unit: $(STAMP)
 	$(BIN)/pytest --cov=paci_cli --cov-report=term:skip-covered
 
-## bench: run the benchmarks, write benchmarks/results.json
+## bench: run the benchmarks, print the table, write benchmarks/results.json (docs/benchmarks.md);
+## BENCH_ARGS: e.g. "--repeats 3"; a partial run (--quick, --only) prints only:
+## `$(BIN)/python benchmarks/run.py --quick --only compile`
+BENCH_ARGS ?=
 bench: $(STAMP)
-	$(BIN)/python benchmarks/run.py --out benchmarks/results.json
+	$(BIN)/python benchmarks/run.py --out benchmarks/results.json $(BENCH_ARGS)
 
 ## schemas: rewrite the committed JSON Schemas
 schemas: $(STAMP)
