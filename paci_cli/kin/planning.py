@@ -138,12 +138,17 @@ def motion_free(check: StateCheck, a: FloatArray, b: FloatArray, resolution: flo
 
 
 def densify(path: FloatArray, step: float) -> FloatArray:
-    """Insert points so that no joint moves more than ``step`` [rad] between neighbours."""
-    out = [path[0]]
+    """Insert points so that no joint moves more than ``step`` [rad] between neighbours.
+
+    Point k of n on the edge a→b is ``a + (b - a) * (k / n)``, computed for a whole edge at once.
+    """
+    path = np.asarray(path, dtype=float)
+    out = [path[:1]]
     for a, b in itertools.pairwise(path):
         n = max(1, math.ceil(float(np.max(np.abs(b - a))) / step))
-        out.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
-    return np.array(out)
+        fractions = np.arange(1, n + 1) / n
+        out.append(a + (b - a) * fractions[:, None])
+    return np.concatenate(out)
 
 
 def shortcut(path: FloatArray, check: StateCheck, resolution: float) -> FloatArray:
@@ -191,9 +196,17 @@ ENDPOINT_RELIEF = 0.15
 obstacle, inside which only true contact counts (so a grasp pose near the table is usable)."""
 
 
-def padded_check(world: CollisionWorld, start: FloatArray, goal: FloatArray) -> StateCheck:
-    """Validity with :data:`PLANNING_MARGIN` clearance, relieved near tight endpoints."""
-    padded = world.with_margin(PLANNING_MARGIN)
+def padded_check(
+    world: CollisionWorld,
+    start: FloatArray,
+    goal: FloatArray,
+    padded: CollisionWorld | None = None,
+) -> StateCheck:
+    """Validity with :data:`PLANNING_MARGIN` clearance, relieved near tight endpoints.
+
+    ``padded``: ``world`` with that margin, when the caller keeps one (else it is built).
+    """
+    padded = padded if padded is not None else world.with_margin(PLANNING_MARGIN)
     tight = [p for p in (start, goal) if padded.in_collision(p)]
 
     def free(q: FloatArray) -> bool:

@@ -3,7 +3,8 @@
 The path (a densified joint polyline) becomes a cubic spline in the joint-space arc length; TOPP-RA
 finds the fastest profile along it that keeps |qd| <= v_max and |qdd| <= a_max, starting and ending
 at rest. ``ParametrizeConstAccel`` is used because the default ``ParametrizeSpline`` overshoots the
-acceleration limit by 16-19 % between gridpoints (PITFALLS.md). toppra is imported here only.
+acceleration limit by 16-19 % between gridpoints (PITFALLS.md). toppra is imported here only,
+without the matplotlib it would import (:mod:`paci_cli.kin.toppra_import`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from typing import NamedTuple
 import numpy as np
 
 from paci_cli.kin.robot import FloatArray
+from paci_cli.kin.toppra_import import import_toppra
 
 
 class SampledTrajectory(NamedTuple):
@@ -82,8 +84,7 @@ def hold(q: FloatArray, duration: float, step: float) -> SampledTrajectory:
 
 @functools.lru_cache(maxsize=32)
 def _constraints_cached(v: bytes, a: bytes) -> tuple[object, object]:
-    import toppra.constraint as constraint
-
+    constraint = import_toppra().constraint
     vel = np.frombuffer(v)
     acc = np.frombuffer(a)
     return (
@@ -132,6 +133,67 @@ class _ConstAccelProfile:
         return q, q_s * v[:, None], q_ss * (v * v)[:, None] + q_s * u[:, None]
 
 
+def _rest_to_rest_velocities(
+    constraints: tuple[object, object], spline: object, gridpoints: FloatArray
+) -> FloatArray | None:
+    """Path velocities sd [1/s] at the gridpoints, at rest at both ends (None: infeasible).
+
+    What ``toppra.algorithm.TOPPRA(..., solver_wrapper="seidel").compute_parameterization(0,
+    0)`` computes, call for call on the same seidel solver and with the same arithmetic (so
+    the same numbers), without its per-stage Python bookkeeping: the backward pass builds the
+    controllable sets K, the forward pass takes the largest controllable velocity at each
+    stage.
+    """
+    import_toppra()
+    from toppra.constants import MAX_TRIES, SMALL, TINY
+    from toppra.solverwrapper.cy_seidel_solverwrapper import seidelWrapper
+
+    solver = seidelWrapper(list(constraints), spline, gridpoints, solve_lp1d=True)
+    stages = len(gridpoints) - 1
+    nan = float("nan")
+    controllable = np.zeros((stages + 1, 2))  # rest at the end: K[N] = [0, 0]
+    upper = np.array([1e-9, -1.0])
+    lower = -upper
+    solver.setup_solver()
+    low, high = 0.0, 0.0
+    for i in range(stages - 1, -1, -1):
+        x_upper = solver.solve_stagewise_optim(i, None, upper, nan, nan, low, high)[1]
+        x_lower = solver.solve_stagewise_optim(i, None, lower, nan, nan, low, high)[1]
+        if x_lower != x_lower or x_upper != x_upper:  # NaN: not controllable
+            return None
+        low, high = (0.0 if x_lower < 0 else x_lower), x_upper  # as toppra clamps K
+        controllable[i] = (low, high)
+    solver.close_solver()
+    if controllable[0, 0] > SMALL or controllable[0, 1] + SMALL < 0.0:
+        return None  # at rest at the start is not controllable
+    deltas = solver.get_deltas()
+    xs = np.zeros(stages + 1)
+    direction = np.array([0.0, -1.0])
+    solver.setup_solver()
+    i = tries = 0
+    x = 0.0
+    while i < stages:
+        direction[0] = -2 * deltas[i]
+        k_low, k_high = controllable[i + 1]
+        u = solver.solve_stagewise_optim(i, None, direction, x, x, k_low, k_high)[0]
+        if u != u:  # NaN: numerically just infeasible; retry slightly slower (as toppra)
+            if tries >= MAX_TRIES:
+                return None
+            x = max(x - TINY, 0.999 * x)
+            xs[i] = x
+            tries += 1
+            continue
+        tries = 0
+        x_next = x + 2 * deltas[i] * u
+        x_next = max(x_next - TINY, 0.9999 * x_next)
+        x = min(k_high, max(k_low, x_next))
+        i += 1
+        xs[i] = x
+    solver.close_solver()
+    sd: FloatArray = np.sqrt(xs)
+    return sd
+
+
 def _gridpoint_count(length: float, options: RetimeOptions) -> int:
     return int(
         np.clip(length * options.gridpoints_per_rad, options.min_gridpoints, options.max_gridpoints)
@@ -162,9 +224,7 @@ def retime_path(
     Raises:
         RetimeFailed: TOPP-RA failed.
     """
-    import toppra
-    import toppra.algorithm as algo
-
+    toppra = import_toppra()
     options = options or RetimeOptions()
     steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
     keep = np.concatenate([[True], steps > 1e-9])
@@ -176,13 +236,9 @@ def retime_path(
     count = _gridpoint_count(float(s[-1]), options)
     gridpoints = np.linspace(0.0, s[-1], count)
     gridpoints[-1] = spline.path_interval[1]
-    instance = algo.TOPPRA(
-        list(_constraints(velocity_limits, acceleration_limits)),
-        spline,
-        gridpoints=gridpoints,
-        solver_wrapper="seidel",
+    sd = _rest_to_rest_velocities(
+        _constraints(velocity_limits, acceleration_limits), spline, gridpoints
     )
-    _, sd, _ = instance.compute_parameterization(0.0, 0.0)
     if sd is None or np.any(np.isnan(sd)):
         raise RetimeFailed("TOPP-RA found no feasible time parameterisation")
     profile = _ConstAccelProfile(gridpoints, np.maximum(sd, 0.0))

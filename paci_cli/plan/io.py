@@ -19,7 +19,7 @@ from paci_cli.errors import Diagnostic, PlanFileError
 from paci_cli.io import InputError, atomic_write_text, read_bytes_bounded
 from paci_cli.plan.canonical import dumps_plan
 from paci_cli.plan.checks import PlanInvalid, validate_plan
-from paci_cli.plan.model import PLAN_FORMAT, PLAN_VERSION, Plan
+from paci_cli.plan.model import PLAN_FORMAT, PLAN_VERSION, Plan, TrajectoryRef
 
 MAX_PLAN_BYTES = 64 << 20
 """Largest plan file paci reads [bytes]."""
@@ -84,6 +84,28 @@ def _localized(data: dict[str, Any]) -> dict[str, Any]:
 _HASH_KEY = "content_sha256"
 
 
+_NO_TRAJECTORIES: Any = {
+    "segments": {"__all__": {"trajectory": True, "candidates": {"__all__": {"trajectory"}}}}
+}
+
+
+def _trajectory_data(trajectory: TrajectoryRef | None) -> dict[str, Any] | None:
+    """A trajectory's JSON data, sharing its lists (floats already: nothing to convert)."""
+    if trajectory is None:
+        return None
+    return {name: getattr(trajectory, name) for name in TrajectoryRef.model_fields}
+
+
+def _plan_data(plan: Plan) -> dict[str, Any]:
+    """``plan.model_dump(mode="json")`` without copying the trajectories' numbers."""
+    data = plan.model_dump(mode="json", exclude=_NO_TRAJECTORIES)
+    for segment, dumped in zip(plan.segments, data["segments"], strict=True):
+        dumped["trajectory"] = _trajectory_data(segment.trajectory)
+        for candidate, out in zip(segment.candidates, dumped["candidates"], strict=True):
+            out["trajectory"] = _trajectory_data(candidate.trajectory)
+    return data
+
+
 def _sealed_text(plan: Plan) -> tuple[str, str]:
     """The plan file's text and its ``content_sha256``, from one canonical serialisation.
 
@@ -91,7 +113,7 @@ def _sealed_text(plan: Plan) -> tuple[str, str]:
     canonical body with that one entry spliced in at the front: the same bytes as
     serialising the sealed data again.
     """
-    data = _portable(plan.model_dump(mode="json"))
+    data = _portable(_plan_data(plan))
     data.pop(_HASH_KEY, None)
     body = _canonical(data)
     digest = hashlib.sha256(body.encode()).hexdigest()

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import time
+import weakref
 
 import numpy as np
 
 from paci_cli.kin.cartesian import LineFailed, follow_line
+from paci_cli.kin.collision import CollisionWorld
 from paci_cli.kin.planning import (
     PLANNING_MARGIN,
     NoPathFound,
@@ -25,6 +27,25 @@ from paci_cli.techniques.contract import PlannedSegment, SegmentFailed, SegmentJ
 Loc = tuple[str | int, ...]
 
 
+_PADDED: weakref.WeakKeyDictionary[CollisionWorld, CollisionWorld] = weakref.WeakKeyDictionary()
+"""Each compile world with :data:`PLANNING_MARGIN`, built once (not once per motion)."""
+
+
+def padded_world(world: CollisionWorld) -> CollisionWorld:
+    """``world`` with the :data:`PLANNING_MARGIN` clearance: the same obstacles and fingers."""
+    padded = _PADDED.get(world)
+    if (
+        padded is None
+        or padded.obstacles != world.obstacles
+        or (padded.gripper_width != world.gripper_width and world.gripper_width is None)
+    ):
+        padded = world.with_margin(PLANNING_MARGIN)
+        _PADDED[world] = padded
+    elif padded.gripper_width != world.gripper_width and world.gripper_width is not None:
+        padded.set_gripper_width(world.gripper_width)
+    return padded
+
+
 def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) -> FloatArray:
     """A collision-free joint path start → goal (straight if possible, else the planner).
 
@@ -33,11 +54,11 @@ def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) ->
     options = PlannerOptions(
         planner=job.planner, budget=job.planning_budget, guard=job.planning_time, seed=job.seed
     )
-    check = padded_check(job.world, start, goal)
+    check = padded_check(job.world, start, goal, padded_world(job.world))
     try:
         result = plan_joint_path(check, start, goal, job.robot.lower, job.robot.upper, options)
     except NoPathFound as exc:
-        padded = job.world.with_margin(PLANNING_MARGIN)
+        padded = padded_world(job.world)
         tight = [name for name, q in (("start", start), ("goal", goal)) if padded.in_collision(q)]
         hint = (
             f"the {' and the '.join(tight)} has a link within {PLANNING_MARGIN * 100:g} cm of an "
