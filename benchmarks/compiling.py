@@ -109,7 +109,7 @@ def compile_task_figures(name: str, task: Path, repeats: int, goals: bool) -> di
         ),
         f"warm_loaded_over_baseline_{name}": figure(
             f"compile of the loaded {rel} / the direct baseline, per interleaved round",
-            "ratio",
+            "×",
             ratio["median"],
             "paired cpu ratio median",
             Goal("<=", 1.1) if goals else None,
@@ -170,7 +170,7 @@ def hov_ratio(repeats: int) -> dict[str, Any]:
     return figure(
         "`api.compile_task` of examples/hov/task.yaml / of customization A (the same task "
         "without volumes), per interleaved round, warm process",
-        "ratio",
+        "×",
         ratio["median"],
         "paired cpu ratio median",
         Goal("<=", 2.0),
@@ -203,10 +203,9 @@ def blocked_path_length_ratio(seeds: int = 10) -> dict[str, Any]:
 
 
 def compile_figures(repeats: int) -> dict[str, Any]:
-    """Every compile figure (A with goals; B and the OMPL task for reference)."""
+    """File → plan, loaded, baseline and ratio for A (with goals), the OMPL task and B."""
     return {
         **compile_task_figures("a", TASK_A, repeats, goals=True),
         **compile_task_figures("a_blocked", TASK_BLOCKED, repeats, goals=False),
-        **compile_task_figures("b", TASK_B, max(3, repeats // 2), goals=False),
-        "per_segment": per_segment_slope(max(3, repeats // 2)),
+        **compile_task_figures("b", TASK_B, max(2, repeats // 2), goals=False),
     }

@@ -74,7 +74,7 @@ def _groups() -> dict[str, Group]:
         "campaign": Group(
             "sweep",
             "paper_campaign",
-            lambda n, q: commands.sweep_paper_campaign(n),
+            lambda n, q: commands.sweep_paper_campaign(n, q),
             (3, 1),
             quick=False,
         ),

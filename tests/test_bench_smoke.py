@@ -120,3 +120,35 @@ def test_the_blocked_task_and_the_baseline_both_run_ompl():
     assert [m.id for m in baseline.motions] == [s.id for s in motions]
     assert baseline.run() > 0
     assert baseline.planned == ["transfer-A-C"]
+
+
+def test_the_campaign_runs_make_sweep_papers_commands_elsewhere(tmp_path):
+    from benchmarks.commands import _in_folder, sweep_paper_commands
+
+    recipe = sweep_paper_commands()  # what `make -n sweep-paper` prints
+    assert [words[1] for words in recipe] == ["compile", "sweep"]
+    sweep = recipe[1]
+    assert sweep[sweep.index("--repeats") + 1] == "20"
+    moved = _in_folder(sweep, tmp_path, dask=2, quick=False)
+    assert moved[0] == measure.paci()
+    assert str(tmp_path / "sweep-paper") in moved
+    assert not any(w.startswith("out/") for w in moved)
+    assert moved[-2:] == ["--dask-local", "2"]
+    assert moved[:-2][1:] == [
+        str(tmp_path / w[4:]) if w.startswith("out/") else w for w in sweep[1:]
+    ]
+    quick = _in_folder(sweep, tmp_path, dask=None, quick=True)
+    assert quick[quick.index("--repeats") + 1] == "1"
+    assert "--dask-local" not in quick
+    compile_ = _in_folder(recipe[0], tmp_path, dask=2, quick=True)
+    assert "--dask-local" not in compile_  # only the sweep runs on the cluster
+
+
+def test_a_partial_run_never_replaces_the_committed_results(capsys):
+    from benchmarks.measure import ROOT
+
+    committed = ROOT / "benchmarks" / "results.json"
+    before = committed.read_bytes()
+    assert main(["--quick", "--only", "cli", "--out", str(committed)]) == 1
+    assert "error[bench-partial]" in capsys.readouterr().err
+    assert committed.read_bytes() == before
