@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from paci_cli.cli.boundary import boundary
-from paci_cli.cli.options import PlanningBudget, PlanningLatency
+from paci_cli.cli.options import Horizon, PlanningBudget, PlanningLatency, Predict
 from paci_cli.cli.options import planning_latency as parse_planning_latency
 
 if TYPE_CHECKING:
@@ -101,6 +101,8 @@ def sweep(
     ] = 2.0,
     planning_budget: PlanningBudget = None,
     planning_latency: PlanningLatency = "model",
+    predict: Predict = None,
+    horizon: Horizon = None,
     human_speed: Annotated[
         float, typer.Option(help="S_p: human approach speed [m/s].", min=0)
     ] = 1.6,
@@ -124,6 +126,7 @@ def sweep(
 
     from paci_cli.api import run_sweep
     from paci_cli.errors import Diagnostic, UserError
+    from paci_cli.human.prediction.separation import override_of
     from paci_cli.human.sensor import sensor_options
     from paci_cli.plan.io import check_plan_file_fresh
     from paci_cli.sweep.executors import DaskCluster, Executor, InProcess, ProcessPool
@@ -156,6 +159,7 @@ def sweep(
         planning_budget=planning_budget,
         planning_latency=latency,
         resume=resume,
+        prediction=override_of(predict, horizon),
     )
     console = Console(stderr=True)
     with Progress(

@@ -117,6 +117,8 @@ class SegmentRun:
         self.plans = 0
         self.is_wait = segment.tool is not None and segment.tool.action == "wait"
         self.confirmed = False
+        self.sensed = math.inf
+        """The sensed separation of the current cycle [m] (decisions may use a predicted one)."""
         initial = self._evaluate(math.inf, 0.0)
         self.active_name = min(initial, key=lambda k: initial[k])
         self.active_since = start_time
@@ -151,7 +153,9 @@ class SegmentRun:
         run = self.run
         problem = self.problem()
         start = problem.start
-        inflation = effective_inflation(self.distances.inflation, distance)
+        # the detour keeps its clearance from the human as sensed (a predicted separation is
+        # smaller: shrinking the inflation to it would let each detour come closer)
+        inflation = effective_inflation(self.distances.inflation, max(distance, self.sensed))
         self.plans += 1
         seed = run.plan_seed(self.segment.index, self.plans)
         kind = "reconnect" if reconnect else "replan"
@@ -314,9 +318,12 @@ class SegmentRun:
         """
         self.stats.min_separation = min(self.stats.min_separation, distance)
         sensed, distance = distance, (distance if predicted is None else predicted)
+        self.sensed = sensed
         self._evaluate(distance, self.stats.delay)
         self._switch(t)
         controller = self.controllers[self.active_name]
+        if controller.committed:  # a detour is checked against the human it was planned around
+            distance = sensed
         situation = Situation(t, distance, self.stats.delay, self.follower.stopped)
         target = controller.update(situation)
         command = self.follower.step(dt, target)

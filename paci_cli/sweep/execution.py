@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from paci_cli.errors import Diagnostic, UserError
+from paci_cli.human.prediction.separation import PredictionOverride
 from paci_cli.human.sensor import SensorOptions
 from paci_cli.human.synth import Obstruction
 from paci_cli.plan.model import CostRef, Plan
@@ -65,6 +66,7 @@ class Scenario:
         confirm_after: the emulated operator confirms a wait this long after it starts [s].
         planning_budget: validity checks per online planning attempt; None: the plan's.
         planning_latency: simulated duration of an attempt [s]; None: the robot's model.
+        prediction: ``--predict`` / ``--horizon`` (a swept ``horizon`` replaces the latter).
     """
 
     plan: str
@@ -76,6 +78,15 @@ class Scenario:
     confirm_after: float = 2.0
     planning_budget: int | None = None
     planning_latency: float | None = None
+    prediction: PredictionOverride | None = None
+
+
+def prediction_at(scenario: Scenario, values: dict[str, float]) -> PredictionOverride | None:
+    """The prediction of one grid point: the scenario's, its horizon swept if ``horizon`` is."""
+    prediction = scenario.prediction
+    if "horizon" not in values:
+        return prediction
+    return PredictionOverride(prediction.predictor if prediction else None, values["horizon"])
 
 
 @dataclass(frozen=True)
@@ -195,6 +206,7 @@ def execute(job: Job) -> dict[str, Any]:
         confirm_after=scenario.confirm_after,
         online_planning=OnlinePlanning(latency=scenario.planning_latency),
         planning_budget=scenario.planning_budget,
+        prediction=prediction_at(scenario, job.values),
     )
     head: dict[str, Any] = {
         "point": job.point,

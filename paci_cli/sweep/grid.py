@@ -2,7 +2,9 @@
 
 Names: ``d`` (clearance t - R), ``R`` (inflation radius), ``t`` (reaction distance),
 ``emergency_distance``, ``alert_distance`` [m], or a cost coefficient
-``costs.CONTROLLER.base|dist|delay``. With ``d`` and ``R``, t = R + d (paper Fig. 10-11).
+``costs.CONTROLLER.base|dist|delay``, or ``horizon``, the prediction horizon [s] (0..10; with a
+predictor, ``--predict`` or the task's: docs/prediction.md). With ``d`` and ``R``, t = R + d
+(paper Fig. 10-11).
 
 Grids are bounded before anything runs (:data:`MAX_AXIS_VALUES`, :data:`MAX_POINTS`), and a
 value a task file would refuse (a distance <= 0, d <= 0, emergency >= t, alert < t, a negative
@@ -22,6 +24,10 @@ from paci_cli.formats.distances import SafetyDistances
 
 DISTANCE_NAMES = ("d", "R", "t", "emergency_distance", "alert_distance")
 COST_TERMS = ("base", "dist", "delay")
+PREDICTION_NAMES = ("horizon",)
+"""Swept prediction settings: the horizon [s] of every swept segment's predictor."""
+MAX_HORIZON = 10.0
+"""Longest horizon a task file accepts [s]."""
 
 MAX_AXIS_VALUES = 1000
 """Most values one ``--grid`` axis may have."""
@@ -81,11 +87,12 @@ def parse_axis(text: str, position: int = 0) -> Axis:
         raise error("expected NAME=START:STOP:N or NAME=V1,V2,...")
     parts = stripped.split(".")
     is_cost = len(parts) == 3 and parts[0] == "costs" and parts[2] in COST_TERMS and bool(parts[1])
-    if stripped not in DISTANCE_NAMES and not is_cost:
+    if stripped not in DISTANCE_NAMES and stripped not in PREDICTION_NAMES and not is_cost:
         raise error(
             f"unknown parameter {stripped!r}",
             _column(text, stripped),
-            "use d, R, t, emergency_distance, alert_distance or costs.CONTROLLER.base|dist|delay",
+            "use d, R, t, emergency_distance, alert_distance, horizon or "
+            "costs.CONTROLLER.base|dist|delay",
         )
     if ":" in spec:
         fields = spec.split(":")
@@ -144,6 +151,8 @@ def _refused(name: str, value: float) -> str | None:
     """Why a task file would refuse ``value`` for ``name``, or None."""
     if name in DISTANCE_NAMES and value <= 0:
         return f"distances must be > 0 m, not {value:g}"
+    if name in PREDICTION_NAMES and not 0 <= value <= MAX_HORIZON:
+        return f"the horizon must be within 0..{MAX_HORIZON:g} s, not {value:g}"
     if name.startswith("costs.") and name.endswith((".dist", ".delay")) and value < 0:
         return f"the {name.rsplit('.', 1)[1]} coefficient must be >= 0, not {value:g}"
     return None

@@ -50,7 +50,7 @@ def build(
         human = {"trace_sha256": file_sha256(Path(scenario.trace))}
     elif scenario.obstruction is not None:
         human = {"obstruction": dataclasses.asdict(scenario.obstruction)}
-    return {
+    data = {
         "format": FORMAT,
         "version": VERSION,
         "paci": __version__,
@@ -66,6 +66,9 @@ def build(
         "planning": _planning(scenario),
         "columns": columns,
     }
+    if scenario.prediction is not None:  # absent without: earlier sweeps' manifests still match
+        data["prediction"] = dataclasses.asdict(scenario.prediction)
+    return data
 
 
 def _planning(scenario: Scenario) -> dict[str, Any]:

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from paci_cli.errors import Diagnostic, UserError
+from paci_cli.human.prediction.separation import PredictionOverride
 from paci_cli.human.sensor import SensorOptions
 from paci_cli.human.synth import Obstruction
 from paci_cli.sweep import manifest
@@ -54,6 +55,7 @@ class SweepOptions:
         planning_budget: validity checks per online planning attempt; None: the plan's.
         planning_latency: simulated duration of an attempt [s]; None: the robot's model.
         resume: keep the rows already in the folder (which must be of this very sweep).
+        prediction: ``--predict`` / ``--horizon`` for every swept segment; None: the plan's.
     """
 
     segments: tuple[str, ...]
@@ -69,6 +71,7 @@ class SweepOptions:
     planning_budget: int | None = None
     planning_latency: float | None = None
     resume: bool = False
+    prediction: PredictionOverride | None = None
 
 
 @dataclass
@@ -135,6 +138,7 @@ def run_study(
     for values in points:
         at_point(part, values, grid)  # refuses what a task file refuses, before anything runs
     _check_costs(part, grid)
+    _check_horizon(part, grid, options.prediction)
     if options.human is not None and options.obstruction is not None:
         raise _refuse("--human", "give --human or --obstruct, not both")
     speed, stop_time = robot_motion(part, robot)
@@ -154,6 +158,7 @@ def run_study(
         confirm_after=options.confirm_after,
         planning_budget=options.planning_budget,
         planning_latency=options.planning_latency,
+        prediction=options.prediction,
     )
     prepare(scenario)  # a bad trace or obstruction is refused here, not in a worker
     columns = ["point", "repeat", "seed", *grid.names, *OUTCOME_COLUMNS]
@@ -204,6 +209,25 @@ def run_study(
         raise
     summary, files = finish()
     return SweepResult(summary, files, count[0], skipped, sp)
+
+
+def _check_horizon(part: Any, grid: Grid, prediction: PredictionOverride | None) -> None:
+    """A swept horizon needs a predictor, and replaces ``--horizon``."""
+    axis = grid.axis("horizon")
+    if axis is None:
+        return
+    where = (axis.position, 1 if axis.position else 0)
+    if prediction is not None and prediction.horizon is not None:
+        message = "--grid horizon sweeps the horizon: give it or --horizon, not both"
+        raise UserError(message, [Diagnostic("--grid", *where, "sweep-grid", message)])
+    if prediction is not None and prediction.predictor is not None:
+        if prediction.predictor != "none":
+            return
+    elif any(s.behavior.predictor != "none" for s in part.segments):
+        return
+    message = "--grid horizon: no swept segment predicts (predictor none), so it changes nothing"
+    hint = "give a predictor: --predict constant_velocity or --predict kalman"
+    raise UserError(message, [Diagnostic("--grid", *where, "sweep-grid", message, hint)])
 
 
 def _check_costs(part: Any, grid: Grid) -> None:
