@@ -14,3 +14,5 @@ segments:
       technique: human_occupancy_volumes
       goal: {location: C, offset: [0, 0, 0.10]}
       volumes: volumes.yaml
+    # a small cell: the robot reacts 10 cm from the operator, replans 6 cm clear of the forearm
+    behavior: {kind: limited_time_stop, reaction_distance: 0.10, inflation_radius: 0.06}

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -34,7 +34,7 @@ def build(
 ) -> None:
     """Build the voxel grid: per voxel, the fraction of time the operator occupies it."""
     from paci_cli.errors import Diagnostic, UserError
-    from paci_cli.human.occupancy import build_grid, write_grid
+    from paci_cli.human.occupancy_build import build_grid, write_grid
     from paci_cli.human.trace import load_trace
 
     try:
@@ -120,26 +120,48 @@ def check(
 
     rows = check_hov(plan, segment, human, confirm_after)
     table = Table(
-        title=f"{segment}: predicted vs simulated over {len(human)} trace(s) [s]",
+        title=f"{segment}: predicted (building traces) vs simulated (held-out, {len(human)}) [s]",
         title_justify="left",
     )
-    for column in ("avoids p >=", "nominal", "predicted", "simulated", "error", "chosen", "best"):
+    columns = ("candidate", "nominal", "stops p/s", "detours p/s", "predicted", "simulated")
+    for column in (*columns, "95 % CI", "error", ""):
         table.add_column(column, justify="right")
     for r in rows:
+        if "simulated" not in r:
+            table.add_row(r["label"], r["reason"] or "infeasible", *[""] * 7)
+            continue
+        marks = [w for w, on in (("chosen", r["chosen"]), ("fastest", r["best"])) if on]
+        failed = sum(s != "completed" for s in r["statuses"])
         table.add_row(
-            "-" if r["threshold"] is None else f"{r['threshold']:g}",
+            r["label"],
             f"{r['nominal']:.2f}",
+            f"{r['predicted_stops']:.2f} / {r['simulated_stops']:.2f}",
+            f"{r['predicted_detours']:.2f} / {r['simulated_detours']:.2f}",
             f"{r['predicted']:.2f}",
             f"{r['simulated']:.2f}",
-            "-" if r["error"] is None else f"{r['error'] * 100:.1f} %",
-            "yes" if r["chosen"] else "",
-            "yes" if r["best"] else "",
+            f"{r['simulated_low']:.2f}..{r['simulated_high']:.2f}",
+            f"{r['error'] * 100:.1f} %",
+            ", ".join(marks + ([f"{failed} run(s) not completed"] if failed else [])),
         )
-    Console(markup=False).print(table)
-    chosen = next((r for r in rows if r["chosen"]), None)
-    if chosen is not None:
-        print(
-            "the chosen candidate was "
-            + ("the best" if chosen["best"] else "not the best")
-            + " on these traces"
-        )
+    Console(markup=False, width=130).print(table)
+    print(verdict(rows))
+
+
+def verdict(rows: list[dict[str, Any]]) -> str:
+    """One sentence: was the chosen candidate the fastest, did it beat ignoring the volumes."""
+    simulated = [r for r in rows if "simulated" in r]
+    chosen = next((r for r in simulated if r["chosen"]), None)
+    if chosen is None:
+        return "no chosen candidate was simulated"
+    ignore = next((r for r in simulated if r["threshold"] is None), None)
+    low, high = chosen["error_range"]
+    text = (
+        f"chosen ({chosen['label']}): "
+        + ("the fastest" if chosen["best"] else "not the fastest")
+        + f" of {len(simulated)} distinct feasible candidate(s); prediction error "
+        f"{chosen['error'] * 100:.1f} % (over the interval: {low * 100:.1f}..{high * 100:.1f} %)"
+    )
+    if ignore is not None and ignore is not chosen:
+        gain = ignore["simulated"] - chosen["simulated"]
+        text += f"; {gain:.2f} s faster than ignoring the volumes"
+    return text

@@ -4,21 +4,21 @@ An occupancy file (YAML, ``docs/hov.md``) is a voxel grid — each occupied voxe
 probability that the operator occupies it during the task and the mean time an occupation lasts
 — or a list of boxes with the same two numbers. Thresholds group the voxels into human
 occupancy volumes (HOVs): volume k holds the voxels whose probability is at least threshold k.
-``paci hov build`` makes the grid from recorded traces.
+``paci hov build`` makes the grid from recorded traces (:mod:`paci_cli.human.occupancy_build`).
 """
 
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import Field, ValidationError, field_validator
+from pydantic import AfterValidator, Field, ValidationError, field_validator
 
 from paci_cli.errors import Diagnostic, UserError
 from paci_cli.formats.common import StrictModel
-from paci_cli.human.trace import HumanTrace
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)]
 Seconds = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
@@ -36,6 +36,42 @@ MAX_VOXELS = 2_000_000
 
 class VolumeFileError(UserError):
     """An occupancy file has problems; ``diagnostics`` lists them."""
+
+
+_SPAN = re.compile(r"(\d+):([^\s]+)")
+
+
+def parse_timeline(text: str) -> list[tuple[int, float, float]]:
+    """The occupations in one cell's timeline: ``"TRACE:START-END,START-END TRACE:..."`` [s].
+
+    Raises:
+        ValueError: the text is not such a timeline, or an occupation ends before it starts.
+    """
+    out: list[tuple[int, float, float]] = []
+    for part in text.split():
+        match = _SPAN.fullmatch(part)
+        if match is None:
+            raise ValueError(f"{part!r} is not TRACE:START-END[,START-END...]")
+        trace = int(match.group(1))
+        for span in match.group(2).split(","):
+            start_s, sep, end_s = span.rpartition("-")
+            try:
+                start, end = float(start_s), float(end_s)
+            except ValueError:
+                raise ValueError(f"{span!r} in {part!r} is not START-END [s]") from None
+            if not sep or not (math.isfinite(start) and math.isfinite(end) and start <= end):
+                raise ValueError(f"{span!r} in {part!r}: START-END [s], finite, START <= END")
+            out.append((trace, start, end))
+    return out
+
+
+def _valid_timeline(text: str) -> str:
+    parse_timeline(text)
+    return text
+
+
+Timeline = Annotated[str, AfterValidator(_valid_timeline)]
+"""When the building traces occupied one cell (see :func:`parse_timeline`)."""
 
 
 class Box(StrictModel):
@@ -66,6 +102,8 @@ class VoxelGrid(StrictModel):
     traces: int = 0
     window: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None
     """The time window [s] of the traces the grid was built from, if not the whole traces."""
+    episodes: Annotated[list[Timeline], Field(default_factory=list, max_length=MAX_VOXELS)]
+    """Per voxel (same order), when the building traces occupied it, from the window start."""
 
     @field_validator("voxels")
     @classmethod
@@ -88,6 +126,9 @@ class BoxList(StrictModel):
     kind: Literal["boxes"]
     thresholds: Annotated[list[Probability], Field(min_length=1)]
     boxes: list[Box]
+    traces: int = 0
+    episodes: Annotated[list[Timeline], Field(default_factory=list, max_length=MAX_VOXELS)]
+    """Per box (same order), when the building traces occupied it, from the segment's start."""
 
 
 VolumeFile = Annotated[VoxelGrid | BoxList, Field(discriminator="kind")]
@@ -103,10 +144,25 @@ class Occupancy:
         probability: np.ndarray,
         dwell: np.ndarray,
         thresholds: list[float],
+        episodes: np.ndarray | None = None,
+        traces: int = 0,
+        horizon: float | None = None,
+        voxel: float | None = None,
+        timed: bool = False,
     ) -> None:
         self.lows, self.highs = lows, highs
         self.probability, self.dwell = probability, dwell
         self.thresholds = sorted(thresholds)
+        self.episodes = np.zeros((0, 4)) if episodes is None else episodes.reshape(-1, 4)
+        """Occupations seen in the building traces: cell, trace, start [s], end [s]."""
+        self.traces = traces
+        """Number of building traces (the episodes' trace indices are below it)."""
+        self.horizon = horizon
+        """Length of the time window the grid covers [s] (None: the whole traces)."""
+        self.voxel = voxel
+        """Edge of the cells when they are the voxels of a grid [m]."""
+        self.timed = timed
+        """Whether the file lists when the building traces occupied each cell."""
 
     @property
     def count(self) -> int:
@@ -126,19 +182,66 @@ class Occupancy:
 def load_volumes(path: Path, display: str | None = None) -> Occupancy:
     """Read and validate an occupancy file (located errors, like task files).
 
+    A well-formed file is read with libyaml (grids are large); anything the fast reader
+    would not reject as the strict loader does (anchors, aliases, duplicate keys) and every
+    invalid file go through the strict loader, which locates each problem.
+
     Raises:
         VolumeFileError: with every problem found.
     """
-    from pydantic import TypeAdapter
-
-    from paci_cli.formats.diagnose import diagnostics_from_validation
     from paci_cli.formats.yaml_loader import YamlLoadError, load_yaml_file
 
     name = display if display is not None else str(path)
+    fast = _fast_data(path)
+    if fast is not None:
+        try:
+            return _from_data(fast, name)
+        except VolumeFileError:
+            pass  # the strict loader says where
     try:
         data = load_yaml_file(path, name)
     except YamlLoadError as exc:
         raise VolumeFileError(f"{name}: invalid YAML", exc.diagnostics) from None
+    return _from_data(data, name)
+
+
+class _Duplicate(Exception):
+    """A mapping repeats a key."""
+
+
+def _fast_data(path: Path) -> Any:
+    """The file's data read by libyaml, or None where the strict loader must decide."""
+    import yaml
+
+    base = getattr(yaml, "CSafeLoader", None)
+    if base is None:
+        return None
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeError):
+        return None
+    if any(mark in text for mark in ("&", "*", "<<", "!")):
+        return None  # anchors, aliases, merge keys, tags
+
+    class Unique(base):  # type: ignore[misc, valid-type]
+        def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+            keys = [self.construct_object(key, deep=deep) for key, _ in node.value]
+            if len({repr(k) for k in keys}) != len(keys):
+                raise _Duplicate
+            return super().construct_mapping(node, deep)
+
+    try:
+        return yaml.load(text, Loader=Unique)
+    except (yaml.YAMLError, _Duplicate, ValueError, RecursionError):
+        return None
+
+
+def _from_data(data: Any, name: str) -> Occupancy:
+    """Validate loaded data into occupancy (see :func:`load_volumes`)."""
+    from pydantic import TypeAdapter
+
+    from paci_cli.formats.diagnose import diagnostics_from_validation
+
     if not isinstance(data, dict):
         raise VolumeFileError(
             name, [Diagnostic(name, 1, 1, "not-a-mapping", "an occupancy file is a mapping")]
@@ -161,7 +264,19 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
         entries = np.array(model.voxels, dtype=float).reshape(-1, 5)
         lows = np.array(model.origin) + entries[:, :3] * model.voxel
         highs = lows + model.voxel
-        occupancy = Occupancy(lows, highs, entries[:, 3], entries[:, 4], model.thresholds)
+        window = model.window
+        occupancy = Occupancy(
+            lows,
+            highs,
+            entries[:, 3],
+            entries[:, 4],
+            model.thresholds,
+            _episodes(model.episodes),
+            model.traces,
+            None if window is None else window[1] - window[0],
+            model.voxel,
+            bool(model.episodes),
+        )
     else:
         lows = np.array([b.min for b in model.boxes]).reshape(-1, 3)
         highs = np.array([b.max for b in model.boxes]).reshape(-1, 3)
@@ -188,6 +303,27 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
             np.array([b.probability for b in model.boxes]),
             np.array([b.dwell for b in model.boxes]),
             model.thresholds,
+            _episodes(model.episodes),
+            model.traces,
+            timed=bool(model.episodes),
+        )
+    problem = _episode_out_of_range(occupancy, len(model.episodes))
+    if problem is not None:
+        from paci_cli.formats.diagnose import locate
+
+        mark = locate(data, ("episodes",), key_mark=True).mark
+        raise VolumeFileError(
+            name,
+            [
+                Diagnostic(
+                    name,
+                    mark.line if mark else 1,
+                    mark.col if mark else 1,
+                    "value",
+                    f"episodes: {problem}",
+                    "rebuild the file with paci hov build",
+                )
+            ],
         )
     far = (
         np.linalg.norm(occupancy.centers(), axis=1) > WORKSPACE_RADIUS
@@ -212,145 +348,17 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
     return occupancy
 
 
-def _segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    ab = b - a
-    denominator = float(ab @ ab)
-    t = (
-        np.zeros(len(points))
-        if denominator < 1e-12
-        else np.clip((points - a) @ ab / denominator, 0, 1)
-    )
-    distances: np.ndarray = np.linalg.norm(points - (a + t[:, None] * ab), axis=1)
-    return distances
+def _episodes(timelines: list[str]) -> np.ndarray:
+    """The timelines as rows (cell, trace, start [s], end [s])."""
+    rows = [(cell, *span) for cell, text in enumerate(timelines) for span in parse_timeline(text)]
+    return np.array(rows, dtype=float).reshape(-1, 4)
 
 
-def _too_large(traces: list[HumanTrace], message: str, hint: str) -> UserError:
-    names = [t.source for t in traces if t.source] or ["--human"]
-    return UserError(message, [Diagnostic(names[0], 0, 0, "too-large", message, hint)])
-
-
-def build_grid(
-    traces: list[HumanTrace],
-    voxel: float,
-    thresholds: list[float],
-    rate: float = 10.0,
-    exclude: tuple[str, ...] = (),
-    window: tuple[float, float] | None = None,
-) -> dict[str, object]:
-    """The voxel grid of the traces, as the data of an occupancy file.
-
-    Per voxel: the fraction of sampled time it is occupied (over all traces together) and the
-    mean length of its occupations [s]. A voxel is occupied at a sample when its centre lies
-    inside a part's capsule. With ``window`` (start, end) [s] only samples in that time window
-    of each trace count: the occupancy during the segment the volumes are for.
-    """
-    occupied: dict[tuple[int, int, int], list[int]] = {}
-    samples_total = 0
-    origin = np.array([-WORKSPACE_RADIUS] * 3)
-    cells = math.floor(2 * WORKSPACE_RADIUS / voxel)
-    runs: dict[tuple[int, int, int], list[float]] = {}
-    plan: list[tuple[HumanTrace, int, int]] = []
-    for trace in traces:
-        first = 0 if window is None else max(0, math.ceil(window[0] * rate))
-        last = math.floor(trace.duration * rate) if window is None else math.floor(window[1] * rate)
-        plan.append((trace, first, max(0, last - first + 1)))
-    if sum(steps for _, _, steps in plan) > MAX_BUILD_SAMPLES:
-        raise _too_large(
-            traces,
-            f"{sum(s for _, _, s in plan)} samples (traces x duration x rate) exceed the "
-            f"{MAX_BUILD_SAMPLES} one build takes",
-            "lower --rate or give a --window",
-        )
-    work = 0
-    for trace, first, steps in plan:
-        tracks = {n: t.arrays() for n, t in trace.parts.items() if n not in exclude}
-        last_on: dict[tuple[int, int, int], int] = {}
-        start_on: dict[tuple[int, int, int], int] = {}
-        for s in range(steps):
-            t = (first + s) / rate
-            current: set[tuple[int, int, int]] = set()
-            for times, starts, ends, radii in tracks.values():
-                i = int(np.searchsorted(times, t + 1e-9, side="right")) - 1
-                if i < 0:
-                    continue
-                a, b, r = starts[i], ends[i], radii[i]
-                lo = np.floor((np.minimum(a, b) - r - origin) / voxel)
-                hi = np.floor((np.maximum(a, b) + r - origin) / voxel)
-                lo, hi = (
-                    np.clip(lo, 0, cells - 1).astype(int),
-                    np.clip(hi, -1, cells - 1).astype(int),
-                )
-                if np.any(hi < lo):
-                    continue  # the part is outside the workspace
-                work += int(np.prod(hi - lo + 1))
-                if work > MAX_BUILD_CELLS:
-                    raise _too_large(
-                        [trace],
-                        f"the traces need more than {MAX_BUILD_CELLS} voxel tests",
-                        "use a larger --voxel, a lower --rate or a --window",
-                    )
-                grid = np.stack(
-                    np.meshgrid(
-                        *(np.arange(a0, a1 + 1) for a0, a1 in zip(lo, hi, strict=True)),
-                        indexing="ij",
-                    ),
-                    axis=-1,
-                ).reshape(-1, 3)
-                centres = origin + (grid + 0.5) * voxel
-                keep = (_segment_distance(centres, a, b) <= r) & (
-                    np.linalg.norm(centres, axis=1) <= WORKSPACE_RADIUS
-                )
-                inside = grid[keep]
-                current.update(map(tuple, inside.tolist()))
-            for key in current:
-                occupied.setdefault(key, [0])[0] += 1
-                if last_on.get(key) != s - 1:
-                    start_on[key] = s
-                last_on[key] = s
-            for key, last in list(last_on.items()):
-                if last == s - 1 and key not in current:
-                    runs.setdefault(key, []).append((s - start_on[key]) / rate)
-                    del last_on[key]
-        for key, last in last_on.items():
-            runs.setdefault(key, []).append((last + 1 - start_on[key]) / rate)
-        samples_total += steps
-    voxels = []
-    for key in sorted(occupied):
-        p = occupied[key][0] / samples_total
-        dwell = float(np.mean(runs.get(key, [0.0])))
-        voxels.append([*key, round(p, 6), round(dwell, 3)])
-    return {
-        "version": 1,
-        "kind": "voxels",
-        "voxel": voxel,
-        "origin": origin.tolist(),
-        "thresholds": sorted(thresholds),
-        "samples": samples_total,
-        "traces": len(traces),
-        "window": list(window) if window is not None else None,
-        "voxels": voxels,
-    }
-
-
-def write_grid(path: Path, grid: dict[str, object]) -> None:
-    """Write an occupancy file atomically (flow-style voxel rows keep it compact)."""
-    from paci_cli.io import atomic_write_text
-
-    lines = [
-        "# paci occupancy volumes (docs/hov.md): voxels [i, j, k, probability, mean dwell s]",
-        f"version: {grid['version']}",
-        f"kind: {grid['kind']}",
-        f"voxel: {grid['voxel']}",
-        f"origin: {grid['origin']}",
-        f"thresholds: {grid['thresholds']}",
-        f"samples: {grid['samples']}",
-        f"traces: {grid['traces']}",
-        "voxels:",
-    ]
-    voxels: list[list[float]] = grid["voxels"]  # type: ignore[assignment]
-    lines += [f"  - [{int(v[0])}, {int(v[1])}, {int(v[2])}, {v[3]}, {v[4]}]" for v in voxels]
-    if not voxels:
-        lines[-1] = "voxels: []"
-    if grid.get("window") is not None:
-        lines.insert(8, f"window: {grid['window']}")
-    atomic_write_text(path, "\n".join(lines) + "\n")
+def _episode_out_of_range(occupancy: Occupancy, listed: int) -> str | None:
+    """What is wrong with the episodes' cells or traces, if anything."""
+    if listed and listed != occupancy.count:
+        return f"{listed} timelines for {occupancy.count} cells: one per cell, in their order"
+    episodes = occupancy.episodes
+    if len(episodes) and int(episodes[:, 1].max()) >= occupancy.traces:
+        return f"a timeline names trace {int(episodes[:, 1].max())}, but traces: {occupancy.traces}"
+    return None

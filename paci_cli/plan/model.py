@@ -174,6 +174,16 @@ class CandidateRef(_Model):
     chosen: bool = False
     trajectory: TrajectoryRef | None = None
     """The candidate's trajectory (for ``paci hov check``)."""
+    distinct: bool = True
+    """False: the same path as an earlier candidate (``reason`` names it)."""
+    stops: float = 0.0
+    """Predicted time at rest, held by the operator [s] (mean over the building traces)."""
+    detours: float = 0.0
+    """Predicted time lost to detours, stopping and restarting [s]."""
+    detour_probability: float = 0.0
+    """Predicted fraction of executions that go around the operator."""
+    swept_probability: float = 0.0
+    """Probability that the operator occupies the cells the path sweeps during the segment."""
 
 
 class SegmentRef(_Model):

@@ -25,6 +25,8 @@ class HumanOccupancyVolumesPlan(PlannedMotionSpec, title="plan: human_occupancy_
         None
     ) = None
     """Probability thresholds of the candidate paths; ``None``: those of the volume file."""
+    sensor_rate: Annotated[float, Field(gt=0.0, le=1000.0)] = 5.0
+    """The rate of the sensor the online module will see the operator with [Hz]."""
 
     def targets(self) -> list[TargetRef]:
         """The goal."""

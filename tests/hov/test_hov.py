@@ -8,7 +8,8 @@ from typer.testing import CliRunner
 
 from paci_cli.cli.app import app
 from paci_cli.compile.pipeline import CompileOptions, compile_loaded
-from paci_cli.human.occupancy import VolumeFileError, build_grid, load_volumes
+from paci_cli.human.occupancy import VolumeFileError, load_volumes
+from paci_cli.human.occupancy_build import build_grid
 from paci_cli.human.trace import load_trace
 from paci_cli.spec.load import load_task
 from paci_cli.techniques.occupancy_candidates import interference
@@ -147,14 +148,18 @@ def test_hov_check_compares_every_candidate_with_simulation(tmp_path):
 
     plan = tmp_path / "hov.plan.json"
     compile_task(EXAMPLES / "hov" / "task.yaml", plan)
-    held_out = [EXAMPLES / "hov" / f"trace{k:02d}.csv" for k in (5, 6)]
+    held_out = [EXAMPLES / "hov" / f"trace{k:02d}.csv" for k in (10, 11)]
     rows = check_hov(plan, "transfer-A-C", held_out)
     assert rows and sum(r["chosen"] for r in rows) == 1 and sum(r["best"] for r in rows) == 1
-    for r in rows:
+    for r in (r for r in rows if "simulated" in r):
         assert r["simulated"] >= r["nominal"] - 0.05
         assert r["error"] == pytest.approx(
             abs(r["predicted"] - r["simulated"]) / r["simulated"], abs=1e-3
         )
+        # the breakdown adds up: nominal + stops + the rest is the simulated time
+        parts = r["nominal"] + r["simulated_stops"] + r["simulated_detours"]
+        assert parts == pytest.approx(r["simulated"], abs=1e-3)
+        assert r["simulated_low"] <= r["simulated"] <= r["simulated_high"]
 
 
 def test_a_window_counts_only_that_part_of_the_traces():
