@@ -15,6 +15,7 @@ from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
     from paci_cli.human.sensor import SensorOptions
+    from paci_cli.human.sources.summary import SourceSummary
     from paci_cli.human.synth import Obstruction
     from paci_cli.kin.robot import RobotModel
     from paci_cli.kinds import KindInfo
@@ -156,27 +157,30 @@ def robot_for_plan(plan: Plan, display: str) -> RobotModel:
 
 def run_plan_files(
     plan_path: Path,
-    trace_path: Path | None,
+    trace_path: str | Path | None,
     out: Path | None,
     options: RunOptions | None = None,
     sensor_options: SensorOptions | None = None,
     on_cycle: Callable[[float, SegmentRun, float], None] | None = None,
     backend: str = "sim",
     backend_options: dict[str, str] | None = None,
+    human_map: Path | None = None,
 ) -> RunResult:
-    """Run a plan file against a trace file; write the run directory ``out`` when given.
+    """Run a plan file against a human source; write the run directory ``out`` when given.
 
-    Without a trace (``trace_path`` ``None``) the cell is empty: no person is sensed.
+    Without a source (``trace_path`` ``None``) the cell is empty: no person is sensed.
 
     Args:
         plan_path: the plan file.
-        trace_path: the human trace file, or ``None`` for an empty cell.
+        trace_path: the ``--human`` source (a trace file, a bag, ``rosbridge://…``;
+            docs/sensing.md), or ``None`` for an empty cell.
         out: the run directory to write, or ``None``.
         options: the loop's tunables (:class:`paci_cli.run.loop.RunOptions`).
         sensor_options: the emulated sensor's settings.
         on_cycle: called after every cycle (live views).
         backend: the robot backend's kind (``paci kinds`` lists them).
         backend_options: its options (``--host``, ``--port``, ``--backend-option``).
+        human_map: the sensing map of a tracker source (``--map``), or ``None``.
 
     Returns:
         The :class:`paci_cli.run.loop.RunResult`.
@@ -187,38 +191,42 @@ def run_plan_files(
             is written).
     """
     from paci_cli.backends import connect_backend
-    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
-    from paci_cli.human.trace import load_trace
+    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.human.sources.inputs import human_input
     from paci_cli.run.loop import run_plan
     from paci_cli.run.recorder import RunRecorder
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
-    if trace_path is None:
-        from paci_cli.human.trace import HumanTrace
-
-        trace = HumanTrace(parts={}, events=[], duration=0.0, source="")
-    else:
-        trace = load_trace(trace_path, str(trace_path))
-    robot_backend = connect_backend(backend, backend_options or {}, plan, out)
+    human = human_input(trace_path, human_map, sensor_options or SensorOptions())
+    try:
+        robot_backend = connect_backend(backend, backend_options or {}, plan, out)
+    except BaseException:
+        human.close()
+        raise
     try:
         recorder = RunRecorder(out, robot.joint_names) if out is not None else None
     except BaseException:
         robot_backend.close()
+        human.close()
         raise
     try:
-        return run_plan(
+        result = run_plan(
             plan,
             robot,
-            EmulatedSensor(trace, sensor_options or SensorOptions()),
-            trace.estops(),
-            trace.confirms(),
+            human.sensor,
+            human.estops,
+            human.confirms,
             robot_backend,
             options,
             recorder,
             on_cycle,
         )
+        if out is not None:
+            human.record(out)  # a live source: what was received (docs/sensing.md)
+        return result
     finally:
+        human.close()
         if recorder is not None:
             recorder.discard()  # a run that failed leaves no staging folder behind
 
@@ -404,3 +412,20 @@ def check_hov(
     robot = robot_for_plan(plan, str(plan_path))
     loaded = [load_trace(t, str(t)) for t in traces]
     return check_candidates(plan, robot, segment, loaded, confirm_after, seed, str(plan_path))
+
+
+def import_trace(source: str, map_path: Path | None, out: Path) -> SourceSummary:
+    """Convert a recording (a bag, through its sensing map) into a CSV trace; summarise it.
+
+    See :mod:`paci_cli.human.sources` and docs/sensing.md.
+    """
+    from paci_cli.human.sources.files import import_source
+
+    return import_source(source, map_path, out)
+
+
+def show_trace(source: str, map_path: Path | None = None) -> SourceSummary:
+    """Summarise a human source (a trace, a bag, a live topic): people, parts, rate, gaps."""
+    from paci_cli.human.sources.files import read_source
+
+    return read_source(source, map_path)

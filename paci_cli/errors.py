@@ -74,6 +74,8 @@ CODES: dict[str, str] = {
     "sweep-resume": "`sweep --resume` on a folder made by another sweep (grid, seed, plan, ...)",
     "sweep-results": "a sweep's results.csv that is damaged or holds rows of another sweep",
     "angle-units": "angles that look written in the other unit (radians in a degrees file)",
+    "bag": "a ROS bag that cannot be read, lacks the skeleton topic, or holds a bad message",
+    "source": "a --human source no kind reads, that is unreachable, or lacks its --map",
 }
 
 

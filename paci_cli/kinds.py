@@ -15,10 +15,11 @@ class KindInfo:
 
 
 def list_kinds() -> list[KindInfo]:
-    """Every registered technique, behaviour, controller, robot model and robot backend."""
+    """Every registered technique, behaviour, controller, robot model, source and backend."""
     from paci_cli.backends import BACKENDS, backend_options, discover
     from paci_cli.behaviors import BEHAVIORS
     from paci_cli.controllers import CONTROLLERS
+    from paci_cli.human.sources import SOURCES
     from paci_cli.robots import BUILTIN_ROBOTS
     from paci_cli.techniques import TECHNIQUES
 
@@ -28,6 +29,7 @@ def list_kinds() -> list[KindInfo]:
         ("behavior", BEHAVIORS),
         ("controller", CONTROLLERS),
         ("robot", BUILTIN_ROBOTS),
+        ("source", SOURCES),
     ):
         out += [KindInfo(family, e.kind, e.doc) for e in registry]
     discover()

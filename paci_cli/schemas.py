@@ -29,6 +29,7 @@ def file_schemas() -> dict[str, dict[str, Any]]:
     from pydantic import TypeAdapter
 
     from paci_cli.human.occupancy import VolumeFile
+    from paci_cli.human.sources.mapping import mapping_schema
     from paci_cli.plan.model import Plan
     from paci_cli.results.summary import RunSummary
 
@@ -52,6 +53,7 @@ def file_schemas() -> dict[str, dict[str, Any]]:
             "title": "paci run summary",
             "description": "summary.json of a run directory (docs/online.md).",
         },
+        "sensing-map.schema.json": mapping_schema(),
     }
 
 

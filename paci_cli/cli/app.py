@@ -50,7 +50,7 @@ def _root(
 
 app.command()(validate.validate)
 app.command()(compile.compile)
-app.command()(trace.trace)
+app.add_typer(trace.app, name="trace")
 app.command()(run.run)
 app.command()(compare.compare)
 app.command()(sweep.sweep)

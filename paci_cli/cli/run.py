@@ -37,9 +37,21 @@ def run(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
     out: Annotated[Path, typer.Option("--out", "-o", help="Run directory to write.")],
     human: Annotated[
+        str | None,
+        typer.Option(
+            "--human",
+            help="Human source: a trace (CSV), a bag (.bag, .db3, .mcap) or "
+            "rosbridge://HOST:PORT/TOPIC (live); without it the cell is empty.",
+            show_default=False,
+        ),
+    ] = None,
+    human_map: Annotated[
         Path | None,
         typer.Option(
-            "--human", help="Human trace (CSV); without it the cell is empty.", show_default=False
+            "--map",
+            help="Sensing map of a bag or live source: tracker joints to body parts "
+            "(docs/sensing.md).",
+            show_default=False,
         ),
     ] = None,
     rate: Annotated[float, typer.Option(help="Control rate [Hz].", min=1, max=10000)] = 100.0,
@@ -47,7 +59,12 @@ def run(
     sensor_noise: Annotated[float, typer.Option(help="Uniform noise ± [m].", min=0)] = 0.01,
     sensor_latency: Annotated[float, typer.Option(help="Sensor latency [s].", min=0)] = 0.0,
     stale_after: Annotated[
-        float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
+        float | None,
+        typer.Option(
+            help="A part not refreshed this long [s] is a fault (a live source: also silence "
+            "or message age; 0.5 s without it).",
+            min=0.01,
+        ),
     ] = None,
     seed: Annotated[int, typer.Option(help="Seed of the sensor noise and online planners.")] = 0,
     planning_budget: PlanningBudget = None,
@@ -121,13 +138,15 @@ def run(
 
     console = Console(stderr=True)
     if quiet or not console.is_terminal:
-        result = run_plan_files(plan, human, out, options, sensor, None, backend, settings)
+        result = run_plan_files(
+            plan, human, out, options, sensor, None, backend, settings, human_map
+        )
     else:
         from paci_cli.cli.render_run import LiveRunView
 
         with LiveRunView(console) as view:
             result = run_plan_files(
-                plan, human, out, options, sensor, view.update, backend, settings
+                plan, human, out, options, sensor, view.update, backend, settings, human_map
             )
     if not quiet:
         print_run_table(result.summary)

@@ -57,6 +57,25 @@ def _obstruction(text: str, segment: str) -> Obstruction:
         raise refuse(str(exc), 1) from None
 
 
+def _recorded_trace(human: str, human_map: Path | None, out: Path) -> Path:
+    """The trace file a sweep's executions read: a bag is converted to OUT/human.csv once."""
+    from paci_cli.api import import_trace
+    from paci_cli.errors import Diagnostic, UserError
+    from paci_cli.human.sources import SOURCES, source_kind
+
+    kind = source_kind(human)
+    if kind == "csv" and human_map is None:
+        return Path(human)
+    if SOURCES.get(kind).live:
+        message = f"a sweep repeats executions and cannot use a live source ({human})"
+        hint = "record it with paci run (RUN/received.csv) and sweep over that"
+        raise UserError(message, [Diagnostic("--human", 0, 0, "source", message, hint)])
+    out.mkdir(parents=True, exist_ok=True)
+    target = out / "human.csv"
+    import_trace(human, human_map, target)
+    return target
+
+
 @boundary
 def sweep(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
@@ -67,7 +86,15 @@ def sweep(
         typer.Option("--grid", help="NAME=START:STOP:N or NAME=V1,V2 (d, R, t, costs.X.Y)."),
     ] = None,
     human: Annotated[
-        Path | None, typer.Option(help="Human trace (times from the segment's start).")
+        str | None,
+        typer.Option(
+            help="Human trace (times from the segment's start), or a bag with --map "
+            "(converted to OUT/human.csv first)."
+        ),
+    ] = None,
+    human_map: Annotated[
+        Path | None,
+        typer.Option("--map", help="Sensing map of a bag (docs/sensing.md).", show_default=False),
     ] = None,
     obstruct: Annotated[
         str | None,
@@ -131,6 +158,7 @@ def sweep(
     from paci_cli.sweep.study import SweepOptions
 
     check_plan_file_fresh(plan, allow_stale)
+    trace = _recorded_trace(human, human_map, out) if human is not None else None
 
     latency = parse_planning_latency(planning_latency)
     executor: Executor
@@ -147,7 +175,7 @@ def sweep(
         grid=tuple(grid or ()),
         repeats=repeats,
         seed=seed,
-        human=human,
+        human=trace,
         obstruction=_obstruction(obstruct, segment[0]) if obstruct is not None else None,
         sensor=sensor_options(sensor_rate, sensor_noise, sensor_latency, stale_after, seed),
         rate=rate,

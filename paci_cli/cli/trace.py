@@ -1,15 +1,81 @@
-"""``paci trace PLAN -o TRACE.csv``: synthesise a human trace for a plan."""
+"""``paci trace``: synthesise a trace for a plan, import a recording, summarise a source.
+
+``paci trace PLAN -o TRACE.csv`` (also ``paci trace synth``) writes a synthetic trace;
+``paci trace import BAG -o TRACE.csv --map MAP.yaml`` converts a recording into paci's CSV;
+``paci trace show SOURCE [--map MAP.yaml]`` summarises any source (people, parts, rate, gaps).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
+from typer.core import TyperGroup
 
 from paci_cli.cli.boundary import boundary
 
 
+class _DefaultSynth(TyperGroup):
+    """``paci trace PLAN ...`` stays ``paci trace synth PLAN ...`` (the command before groups)."""
+
+    def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
+        if args and args[0] not in self.commands and args[0] not in ("--help", "-h"):
+            args = ["synth", *args]
+        return list(super().parse_args(ctx, args))
+
+
+app = typer.Typer(
+    cls=_DefaultSynth,
+    help="Human traces: synthesise one for a plan (the default), import a recording, show one.",
+    no_args_is_help=True,
+)
+
+MapOption = Annotated[
+    Path | None,
+    typer.Option(
+        "--map", help="Sensing map of a tracker recording (docs/sensing.md).", show_default=False
+    ),
+]
+
+
+@app.command(name="import")
+@boundary
+def import_(
+    source: Annotated[
+        str, typer.Argument(help="A bag (.bag, .db3, .mcap, a ROS 2 bag folder) or a trace.")
+    ],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Trace file to write (CSV).")],
+    map_path: MapOption = None,
+) -> None:
+    """Convert a recording into paci's trace (capsules in the robot base frame, per person)."""
+    from paci_cli.api import import_trace
+
+    summary = import_trace(source, map_path, out)
+    print(f"wrote {out}: {summary.rows} rows, {len(summary.people)} people, {summary.parts} parts")
+
+
+@app.command()
+@boundary
+def show(
+    source: Annotated[str, typer.Argument(help="A trace, a bag, or rosbridge://HOST:PORT/TOPIC.")],
+    map_path: MapOption = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+) -> None:
+    """Summarise a human source: people, parts, rate, gaps (a live source: a few seconds)."""
+    from paci_cli.api import show_trace
+
+    summary = show_trace(source, map_path)
+    if as_json:
+        import json
+
+        print(json.dumps(summary.to_json(), indent=2))
+        return
+    for line in summary.lines():
+        print(line)
+
+
+@app.command(name="synth")
 @boundary
 def trace(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],

@@ -162,7 +162,7 @@ class EmulatedSensor:
         fault = None
         for name, (times, s, e, r) in self._tracks.items():
             i = int(np.searchsorted(times, stamp + 1e-9, side="right")) - 1
-            if i < 0:
+            if i < 0 or r[i] <= 0:  # not yet there, or left (a radius-0 row): not a fault
                 continue
             if o.stale_after is not None and stamp - times[i] > o.stale_after and fault is None:
                 fault = f"part '{name}' not refreshed for {stamp - times[i]:.2f} s"

@@ -3,6 +3,11 @@
 Long CSV, one row per body part per time stamp; each part is a capsule in the robot base frame.
 The loader streams the file, validates every row, and reports every problem as
 ``file:line:col: error[code]: message`` (the column is the CSV field's position).
+
+Several people: a part named ``PERSON/PART`` (``p1/forearm``) belongs to that person; such a
+part may first appear after the first time stamp (the person walks in), and a ``leave`` event
+whose part column names the person (``p1``) or one of its parts takes it off the scene (it is no
+longer sensed, which is not a sensor fault). In memory a departure is a row of radius 0.
 """
 
 from __future__ import annotations
@@ -19,7 +24,9 @@ import numpy as np
 from paci_cli.errors import Diagnostic, UserError
 
 COLUMNS = ("time", "part", "x1", "y1", "z1", "x2", "y2", "z2", "radius", "event")
-EVENTS = ("confirm", "estop")
+EVENTS = ("confirm", "estop", "leave")
+PERSON_SEPARATOR = "/"
+"""Separates the person from the part in a part name (``p1/forearm``)."""
 MAX_PROBLEMS = 50
 """Stop collecting problems after this many (a wrong file would list every line)."""
 MAX_TRACE_BYTES = 64 << 20
@@ -45,7 +52,10 @@ class TraceEvent(NamedTuple):
 
 @dataclass
 class PartTrack:
-    """The rows of one body part: times [s] and capsules (ends [m], radius [m])."""
+    """The rows of one body part: times [s] and capsules (ends [m], radius [m]).
+
+    A row of radius 0 marks a departure: from then until its next row the part is not there.
+    """
 
     name: str
     times: list[float] = field(default_factory=list)
@@ -79,6 +89,28 @@ class HumanTrace:
     def estops(self) -> list[float]:
         """Times of the ``estop`` events [s], in order."""
         return [e.time for e in self.events if e.kind == "estop"]
+
+    def people(self) -> list[str]:
+        """The people of the trace, in order of first appearance (``""``: unnamed parts)."""
+        return list(dict.fromkeys(person_of(name) for name in self.parts))
+
+
+def person_of(part: str) -> str:
+    """The person a part name belongs to (``p1/forearm`` → ``p1``; ``forearm`` → ``""``)."""
+    person, sep, _ = part.rpartition(PERSON_SEPARATOR)
+    return person if sep else ""
+
+
+def _leave(parts: dict[str, PartTrack], t: float, who: str) -> bool:
+    """Mark the departure of a person or one part at ``t``; False when nothing matches."""
+    tracks = [p for n, p in parts.items() if n == who or person_of(n) == who]
+    for track in tracks:
+        if track.radii[-1] > 0:
+            track.times.append(t)
+            track.starts.append(track.starts[-1])
+            track.ends.append(track.ends[-1])
+            track.radii.append(0.0)
+    return bool(tracks)
 
 
 def _col(name: str) -> int:
@@ -190,6 +222,22 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
                         f"did you mean '{close}'?" if close else "events: " + ", ".join(EVENTS),
                     )
                     continue
+                if event == "leave":
+                    if any(geometry) or not cells[1]:
+                        problem(
+                            line,
+                            _col("part"),
+                            "trace-row",
+                            "a leave row names a person or part and carries no geometry",
+                        )
+                    elif not _leave(parts, t, cells[1]):
+                        problem(
+                            line,
+                            _col("part"),
+                            "trace-part",
+                            f"{cells[1]!r} leaves but no such person or part was seen before",
+                        )
+                    continue
                 if any(geometry) or cells[1]:
                     problem(
                         line, _col("part"), "trace-row", "an event row carries no part or geometry"
@@ -237,14 +285,15 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
             if part not in parts:
                 if first_time is None:
                     first_time = t
-                elif t > first_time:
+                elif t > first_time and not person_of(part):
                     problem(
                         line,
                         _col("part"),
                         "trace-part",
                         f"part {part!r} first appears at {t:g} s, after the first time stamp",
                         "list every body part at the first time stamp (a part keeps its last "
-                        "pose, so a part may stand far away until it matters)",
+                        "pose, so a part may stand far away until it matters), or name it "
+                        "PERSON/PART: a person may walk in later",
                     )
                     continue
             track = parts.setdefault(part, PartTrack(part))
@@ -277,6 +326,9 @@ def trace_from_rows(
     parts: dict[str, PartTrack] = {}
     events: list[TraceEvent] = []
     for t, part, coords, radius, event in rows:
+        if event == "leave":
+            _leave(parts, t, part)
+            continue
         if event:
             events.append(TraceEvent(t, event))
             continue
@@ -300,7 +352,26 @@ def write_trace(path: Path, rows: list[tuple[float, str, tuple[float, ...], floa
     writer.writerow(COLUMNS)
     for t, part, coords, radius, event in rows:
         if event:
-            writer.writerow([f"{t:.3f}", "", "", "", "", "", "", "", "", event])
+            writer.writerow([f"{t:.3f}", part, "", "", "", "", "", "", "", event])
         else:
             writer.writerow([f"{t:.3f}", part, *(f"{c:.4f}" for c in coords), f"{radius:.4f}", ""])
     atomic_write_text(path, buffer.getvalue())
+
+
+def trace_rows(trace: HumanTrace) -> list[tuple[float, str, tuple[float, ...], float, str]]:
+    """The rows of a trace, by time (parts in order of first appearance at equal times).
+
+    A departure (radius 0) becomes a ``leave`` row; :func:`write_trace` writes the rows and
+    :func:`load_trace` reads back the same trace.
+    """
+    order = {name: i for i, name in enumerate(trace.parts)}
+    rows: list[tuple[float, int, str, tuple[float, ...], float, str]] = []
+    for name, track in trace.parts.items():
+        for t, s, e, r in zip(track.times, track.starts, track.ends, track.radii, strict=True):
+            if r > 0:
+                rows.append((t, order[name], name, (*s, *e), r, ""))
+            else:
+                rows.append((t, order[name], name, (), 0.0, "leave"))
+    rows += [(e.time, -1, "", (), 0.0, e.kind) for e in trace.events]
+    rows.sort(key=lambda row: (row[0], row[1]))
+    return [(t, name, coords, r, event) for t, _, name, coords, r, event in rows]

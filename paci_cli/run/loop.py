@@ -248,6 +248,8 @@ class OnlineRun:
         self.start_segment(0, 0.0, None)
         cycle_times = self.context.diagnostics.cycle_times
         ended: tuple[Status, str] | None = None
+        live = getattr(self.sensor, "realtime", False)  # a live human source: wall clock too
+        paced_from = time.perf_counter()  # pacing: cycle k starts at paced_from + k * step
         try:
             while ended is None:
                 began = time.perf_counter()  # diagnostics and pacing only
@@ -255,8 +257,10 @@ class OnlineRun:
                 cycle_times.append(time.perf_counter() - began)
                 self.k += 1
                 self.context.cycle = self.k
-                if ended is None and self.backend.realtime:
+                if ended is None and self.backend.realtime and not live:
                     time.sleep(max(0.0, self.step - (time.perf_counter() - began)))
+                elif ended is None and live:  # no drift against the tracker's clock
+                    time.sleep(max(0.0, paced_from + self.k * self.step - time.perf_counter()))
         except KeyboardInterrupt:
             ended = "interrupted", "interrupted by the user (Ctrl-C)"
             self.backend.stop()
