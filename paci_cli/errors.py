@@ -75,6 +75,8 @@ CODES: dict[str, str] = {
     "sweep-results": "a sweep's results.csv that is damaged or holds rows of another sweep",
     "angle-units": "angles that look written in the other unit (radians in a degrees file)",
     "unknown-predictor": "a predictor of the human's motion that is not registered",
+    "bag": "a ROS bag that cannot be read, lacks the skeleton topic, or holds a bad message",
+    "source": "a --human source no kind reads, that is unreachable, or lacks its --map",
 }
 
 

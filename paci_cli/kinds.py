@@ -15,11 +15,12 @@ class KindInfo:
 
 
 def list_kinds() -> list[KindInfo]:
-    """Every registered technique, behaviour, controller, robot model, predictor and backend."""
+    """Every registered technique, behaviour, controller, robot, predictor, source, backend."""
     from paci_cli.backends import BACKENDS, backend_options, discover
     from paci_cli.behaviors import BEHAVIORS
     from paci_cli.controllers import CONTROLLERS
     from paci_cli.human.prediction import PREDICTORS
+    from paci_cli.human.sources import SOURCES
     from paci_cli.robots import BUILTIN_ROBOTS
     from paci_cli.techniques import TECHNIQUES
 
@@ -30,6 +31,7 @@ def list_kinds() -> list[KindInfo]:
         ("controller", CONTROLLERS),
         ("robot", BUILTIN_ROBOTS),
         ("predictor", PREDICTORS),
+        ("source", SOURCES),
     ):
         out += [KindInfo(family, e.kind, e.doc) for e in registry]
     discover()

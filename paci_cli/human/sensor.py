@@ -171,7 +171,7 @@ class EmulatedSensor:
         fault = None
         for name, times, s, e, r in lists[1]:
             i = bisect.bisect_right(times, stamp + 1e-9) - 1
-            if i < 0:
+            if i < 0 or r[i] <= 0:  # not yet there, or left (a radius-0 row): not a fault
                 continue
             if o.stale_after is not None and stamp - times[i] > o.stale_after and fault is None:
                 fault = f"part '{name}' not refreshed for {stamp - times[i]:.2f} s"
