@@ -26,6 +26,8 @@ if TYPE_CHECKING:
     from paci_cli.spec.validation import Resolution
     from paci_cli.sweep.executors import Executor
     from paci_cli.sweep.study import SweepOptions, SweepResult
+    from paci_cli.tune.analysis import Findings
+    from paci_cli.tune.study import TuneOptions, TuneResult
 
 
 @dataclass
@@ -282,9 +284,15 @@ def run_sweep(
 
 
 def make_report(
-    runs: list[Path], out: Path, segment: str | None = None, plan_path: Path | None = None
+    runs: list[Path],
+    out: Path,
+    segment: str | None = None,
+    plan_path: Path | None = None,
+    pages: list[Path] | None = None,
 ) -> list[Path]:
     """Plots of runs (Fig. 8, Fig. 9, separation), 3D replays (with the plan) and index.html.
+
+    ``pages``: other pages of ``out`` the index links to (see :func:`tune_report`).
 
     Returns:
         The files written.
@@ -295,7 +303,7 @@ def make_report(
     if plan_path is not None:
         plan = read_plan(plan_path, str(plan_path))
         robot = robot_for_plan(plan, str(plan_path))
-    return build_report(runs, out, segment, plan, robot)
+    return build_report(runs, out, segment, plan, robot, pages)
 
 
 def send_to_edo(
@@ -404,3 +412,44 @@ def check_hov(
     robot = robot_for_plan(plan, str(plan_path))
     loaded = [load_trace(t, str(t)) for t in traces]
     return check_candidates(plan, robot, segment, loaded, confirm_after, seed, str(plan_path))
+
+
+def run_tune(
+    plan_path: Path,
+    options: TuneOptions,
+    executor: Executor | None = None,
+    on_trial: Callable[[int, str, int, int], None] | None = None,
+) -> TuneResult:
+    """Run or continue a tuning study (see :func:`paci_cli.tune.study.run_tune`)."""
+    from paci_cli.tune.study import run_tune as _run_tune
+
+    return _run_tune(plan_path, options, executor, on_trial)
+
+
+def tune_findings(storage: str, name: str = "tune") -> Findings:
+    """A tuning study's trials, Pareto front and best trade-offs."""
+    from paci_cli.tune.analysis import findings
+    from paci_cli.tune.storage import load_study
+
+    return findings(load_study(storage, name))
+
+
+def apply_tune_trial(
+    storage: str, name: str, trial: int, task: Path, out: Path, task_name: str | None = None
+) -> Path:
+    """Write a task extending ``task`` with trial ``trial``'s parameters (validated)."""
+    from paci_cli.tune.apply import derived_task
+    from paci_cli.tune.storage import load_study
+
+    return derived_task(load_study(storage, name), trial, task, out, task_name)
+
+
+def tune_report(storage: str, name: str, out: Path) -> Path:
+    """Write a study's report page (Pareto front, history, importances) into folder ``out``."""
+    from paci_cli.report.tune import tune_html
+    from paci_cli.tune.analysis import findings
+    from paci_cli.tune.storage import load_study, quiet
+
+    study = load_study(storage, name)
+    with quiet():
+        return tune_html(study, findings(study).objectives, out / f"tune_{name}.html")

@@ -74,6 +74,8 @@ CODES: dict[str, str] = {
     "sweep-resume": "`sweep --resume` on a folder made by another sweep (grid, seed, plan, ...)",
     "sweep-results": "a sweep's results.csv that is damaged or holds rows of another sweep",
     "angle-units": "angles that look written in the other unit (radians in a degrees file)",
+    "tune-space": "a tuning space, objective or constraint that cannot be searched (empty range)",
+    "tune-study": "a tuning study that is missing, unreadable or was made with other settings",
 }
 
 

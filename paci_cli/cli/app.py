@@ -19,6 +19,7 @@ from paci_cli.cli import (
     send_edo,
     sweep,
     trace,
+    tune,
     validate,
 )
 from paci_cli.cli.helpstyle import PaciGroup
@@ -63,6 +64,7 @@ app.add_typer(plan.app, name="plan")
 app.add_typer(hov.app, name="hov")
 app.command()(schema.schema)
 app.command()(kinds.kinds)
+app.add_typer(tune.app, name="tune")
 
 
 def main() -> None:

@@ -16,8 +16,11 @@ def build_report(
     segment: str | None = None,
     plan: Plan | None = None,
     robot: RobotModel | None = None,
+    pages: list[Path] | None = None,
 ) -> list[Path]:
     """Write the plots, the replays (when the plan and robot are given) and index.html.
+
+    ``pages``: other pages of the folder to link from the index (tuning studies).
 
     Returns:
         The files written.
@@ -33,8 +36,8 @@ def build_report(
     if segment is not None:
         figures.check_segment(data, segment)  # before anything is written
     out.mkdir(parents=True, exist_ok=True)
-    images = [figures.cumulative_time(data, out / "cumulative_time.png")]
-    chosen = segment or figures.busiest_segment(data)
+    images = [figures.cumulative_time(data, out / "cumulative_time.png")] if data else []
+    chosen = segment or (figures.busiest_segment(data) if data else None)
     for d in data:
         if chosen:
             images.append(figures.controller_costs(d, chosen, out / f"costs_{d.name}.png"))
@@ -45,5 +48,5 @@ def build_report(
 
         for d in data:
             replays.append(replay_html(d, plan, robot, out / f"replay_{d.name}.html"))
-    page = index_html(data, images, replays, out / "index.html", chosen)
+    page = index_html(data, images, replays, out / "index.html", chosen or "", pages or [])
     return [*images, *replays, page]

@@ -44,14 +44,23 @@ def caption(image: Path, segment: str) -> str:
 
 
 def index_html(
-    runs: list[RunData], images: list[Path], replays: list[Path], out: Path, segment: str = ""
+    runs: list[RunData],
+    images: list[Path],
+    replays: list[Path],
+    out: Path,
+    segment: str = "",
+    pages: list[Path] | None = None,
 ) -> Path:
-    """Write ``out`` (links are relative to its folder); ``segment`` is the cost plots' one."""
+    """Write ``out`` (links are relative to its folder); ``segment`` is the cost plots' one.
+
+    ``pages``: tuning studies' pages in the folder (Pareto front, history, importances).
+    """
     parts = [
         "<!doctype html><html><head><meta charset='utf-8'><title>paci report</title>",
         f"<style>{STYLE}</style></head><body><h1>paci report</h1>",
-        "<p>Runs: " + ", ".join(html.escape(r.name) for r in runs) + ".</p>",
     ]
+    if runs:
+        parts.append("<p>Runs: " + ", ".join(html.escape(r.name) for r in runs) + ".</p>")
     for image in images:
         text = html.escape(caption(image, segment))
         parts.append(
@@ -66,6 +75,15 @@ def index_html(
         )
         parts += [
             f"<li><a href='{html.escape(r.name)}'>{html.escape(r.stem)}</a></li>" for r in replays
+        ]
+        parts.append("</ul>")
+    if pages:
+        parts.append(
+            "<h2>Tuning studies</h2><p>Each study's Pareto front, optimisation history and "
+            "parameter importances (paci tune; Optuna's analyses).</p><ul>"
+        )
+        parts += [
+            f"<li><a href='{html.escape(p.name)}'>{html.escape(p.stem)}</a></li>" for p in pages
         ]
         parts.append("</ul>")
     for run in runs:

@@ -1,0 +1,1 @@
+"""Tuning studies: Optuna searches a space of parameters, the sweep's executions judge them."""
