@@ -77,6 +77,8 @@ CODES: dict[str, str] = {
     "unknown-predictor": "a predictor of the human's motion that is not registered",
     "bag": "a ROS bag that cannot be read, lacks the skeleton topic, or holds a bad message",
     "source": "a --human source no kind reads, that is unreachable, or lacks its --map",
+    "tune-space": "a tuning space, objective or constraint that cannot be searched (empty range)",
+    "tune-study": "a tuning study that is missing, unreadable or was made with other settings",
 }
 
 
