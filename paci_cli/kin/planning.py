@@ -191,16 +191,37 @@ ENDPOINT_RELIEF = 0.15
 obstacle, inside which only true contact counts (so a grasp pose near the table is usable)."""
 
 
-def padded_check(world: CollisionWorld, start: FloatArray, goal: FloatArray) -> StateCheck:
-    """Validity with :data:`PLANNING_MARGIN` clearance, relieved near tight endpoints."""
-    padded = world.with_margin(PLANNING_MARGIN)
+def padded_check(
+    world: CollisionWorld,
+    start: FloatArray,
+    goal: FloatArray,
+    padded: CollisionWorld | None = None,
+) -> StateCheck:
+    """Validity with :data:`PLANNING_MARGIN` clearance, relieved near tight endpoints.
+
+    ``padded`` is ``world`` with that margin when the caller keeps one (the online planner
+    does, moving the human in place); by default it is built here. The endpoint test runs
+    only after a padded check failed, and only when an endpoint is tight.
+    """
+    if padded is None:
+        padded = world.with_margin(PLANNING_MARGIN)
     tight = [p for p in (start, goal) if padded.in_collision(p)]
+    padded_collides = padded.in_collision
+    if not tight:
+
+        def clear(q: FloatArray) -> bool:
+            return not padded_collides(q)
+
+        return clear
 
     def free(q: FloatArray) -> bool:
-        if not padded.in_collision(q):
+        if not padded_collides(q):
             return True
-        near = any(float(np.linalg.norm(q - p)) < ENDPOINT_RELIEF for p in tight)
-        return near and not world.in_collision(q)
+        for p in tight:
+            d = q - p
+            if math.sqrt(float(d.dot(d))) < ENDPOINT_RELIEF:  # np.linalg.norm's arithmetic
+                return not world.in_collision(q)
+        return False
 
     return free
 

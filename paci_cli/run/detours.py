@@ -37,21 +37,41 @@ class Problem(NamedTuple):
             newer: the problem as it stands now.
             noise: how far a sensed capsule end may move without the human moving [m].
         """
-        moved = float(np.max(np.abs(newer.start - self.start))) if len(self.start) else 0.0
+        moved = float(np.abs(newer.start - self.start).max()) if len(self.start) else 0.0
         if moved > START_TOLERANCE:
             return f"the robot moved {moved:.3f} rad"
         a, b = self.capsules, newer.capsules
+        if a is b and noise >= 0:  # the same sensor sample (asked every cycle while it lasts)
+            return None
         if len(a.radii) != len(b.radii):
             return f"{len(b.radii)} human parts sensed instead of {len(a.radii)}"
         if not len(a.radii):
             return None
-        shift = float(
-            max(np.max(np.abs(a.starts - b.starts)), np.max(np.abs(a.ends - b.ends)))
-            + np.max(np.abs(a.radii - b.radii))
-        )
+        shift = _shift(a, b)
         if shift > noise:
             return f"the human moved {shift * 1000:.0f} mm"
         return None
+
+
+_last_shift: tuple[CapsuleSet, CapsuleSet, float] | None = None
+
+
+def _shift(a: CapsuleSet, b: CapsuleSet) -> float:
+    """How far the capsules moved from ``a`` to ``b`` [m]: largest end shift + radius change.
+
+    Remembered for the last pair: a failed problem is compared with the same sample every
+    cycle until the next sample arrives.
+    """
+    global _last_shift
+    last = _last_shift
+    if last is not None and last[0] is a and last[1] is b:
+        return last[2]
+    shift = float(
+        max(np.abs(a.starts - b.starts).max(), np.abs(a.ends - b.ends).max())
+        + np.abs(a.radii - b.radii).max()
+    )
+    _last_shift = (a, b, shift)
+    return shift
 
 
 class Attempt(NamedTuple):

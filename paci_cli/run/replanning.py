@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -10,6 +11,7 @@ import numpy as np
 
 from paci_cli.kin.collision import CapsuleSet, CollisionWorld, ObstacleShape, inflated_obstacles
 from paci_cli.kin.planning import (
+    PLANNING_MARGIN,
     NoPathFound,
     PlannerGuardExceeded,
     PlannerOptions,
@@ -127,13 +129,55 @@ def effective_inflation(inflation: float, clearance: float) -> float:
     return min(inflation, clearance - 0.001)
 
 
-def _world(
-    robot: RobotModel,
-    static: list[ObstacleShape],
-    capsules: CapsuleSet,
-    inflation: float,
-) -> CollisionWorld:
-    return CollisionWorld(robot, [*static, *inflated_obstacles(capsules, inflation)])
+class HumanWorlds:
+    """The scene with the sensed human's inflated capsules, exact and padded, built once.
+
+    Building a collision world costs about as much as a short attempt's checks, and an attempt
+    needed three (the goal and reconnect scans, the planner's padded and exact checks); here
+    they are built once per robot, scene and number of human parts, and each attempt moves and
+    resizes the human capsules in place — the same shapes, poses and pairs as a fresh world, so
+    the same answers.
+    """
+
+    def __init__(self, robot: RobotModel, static: list[ObstacleShape], count: int) -> None:
+        self.robot = robot
+        placeholders = [
+            ObstacleShape(f"human:{k}", "capsule", (0.01, 0.0), (0.0, 0.0, 0.0))
+            for k in range(count)
+        ]
+        self.exact = CollisionWorld(robot, [*static, *placeholders])
+        self.padded = self.exact.with_margin(PLANNING_MARGIN)
+        self.first = len(robot.geometries) + len(static)
+        self.count = count
+
+    def place(self, capsules: CapsuleSet, inflation: float) -> HumanWorlds:
+        """Put the capsules grown by ``inflation`` [m] in both worlds; returns ``self``."""
+        for k, shape in enumerate(inflated_obstacles(capsules, inflation)):
+            placement = shape.placement()
+            radius, length = shape.dims
+            for world in (self.exact, self.padded):
+                obj = world.geometry.geometryObjects[self.first + k]
+                obj.geometry.radius = radius
+                obj.geometry.halfLength = length / 2.0  # as coal.Capsule(radius, length) holds it
+                obj.placement = placement
+        return self
+
+
+_WORLDS: dict[tuple[int, int, tuple[ObstacleShape, ...], int], HumanWorlds] = {}
+
+
+def human_worlds(
+    robot: RobotModel, static: list[ObstacleShape], capsules: CapsuleSet, inflation: float
+) -> HumanWorlds:
+    """The worlds of this robot and scene (one set per thread), with these capsules placed."""
+    count = len(capsules.radii)
+    key = (threading.get_ident(), id(robot), tuple(static), count)
+    worlds = _WORLDS.get(key)
+    if worlds is None or worlds.robot is not robot:
+        if len(_WORLDS) >= 16:
+            _WORLDS.clear()
+        worlds = _WORLDS[key] = HumanWorlds(robot, static, count)
+    return worlds.place(capsules, inflation)
 
 
 def plan_around(
@@ -172,7 +216,8 @@ def plan_around(
     options = options or OnlinePlanning()
     if inflation < MIN_INFLATION:
         raise AroundFailed(f"the robot stopped {inflation * 1000:.0f} mm from the human")
-    world = _world(robot, static, capsules, inflation)
+    worlds = human_worlds(robot, static, capsules, inflation)
+    world = worlds.exact
     if world.in_collision(goal):
         raise AroundFailed("the goal is inside the inflated human", Work(1, 0))
     planner = PlannerOptions(
@@ -184,7 +229,12 @@ def plan_around(
     )
     try:
         result = plan_joint_path(
-            padded_check(world, start, goal), start, goal, robot.lower, robot.upper, planner
+            padded_check(world, start, goal, worlds.padded),
+            start,
+            goal,
+            robot.lower,
+            robot.upper,
+            planner,
         )
     except NoPathFound as exc:
         raise AroundFailed(str(exc), Work(exc.validity_checks + 3, 0)) from None
@@ -226,7 +276,7 @@ def first_clear_index(
     Returns:
         (the index or ``None``, the configurations checked [-]).
     """
-    world = _world(robot, static, capsules, inflation)
+    world = human_worlds(robot, static, capsules, inflation).exact
     indices = [*range(start_index, len(path), stride), len(path) - 1]
     blocked = False
     for n, k in enumerate(indices, start=1):

@@ -7,7 +7,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any, Protocol
 
-from paci_cli.sweep.execution import Job, execute
+from paci_cli.sweep.execution import Job, Scenario, execute
 
 RowCallback = Callable[[dict[str, Any]], None]
 
@@ -77,23 +77,72 @@ class DaskCluster:
         self.local_workers = local_workers
 
     def run(self, jobs: Sequence[Job], on_row: RowCallback) -> None:
-        """Submit every job; collect rows as they complete."""
+        """Warm every worker, submit the jobs in small chunks; collect rows as they complete.
+
+        A worker imports the libraries and loads the plan once (:func:`warm`, run on every
+        worker before the first job). A LocalCluster's workers are forked from this process
+        after it has done so, as the process pool's are, so they start warm (spawned workers
+        took ~7 s under load to import the planning libraries again). Chunks of
+        :data:`DASK_CHUNK` executions keep the scheduler's per-task work small beside an
+        execution's while leaving enough tasks to balance the workers.
+        """
+        import dask
         from distributed import Client, LocalCluster, as_completed
 
+        scenarios = list(dict.fromkeys(job.scenario for job in jobs))
         cluster = None
         if self.local_workers is not None:
-            cluster = LocalCluster(
-                n_workers=self.local_workers,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-            )
+            warm(scenarios)
+            with dask.config.set(LOCAL_CLUSTER_CONFIG):
+                cluster = LocalCluster(
+                    n_workers=self.local_workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                )
         client = Client(cluster if cluster is not None else self.address)
         try:
-            futures = client.map(execute, list(jobs), pure=False)
+            if self.local_workers is not None:
+                client.wait_for_workers(self.local_workers)
+            client.run(warm, scenarios)
+            futures = client.map(execute_chunk, chunks(jobs, DASK_CHUNK), pure=False)
             for future in as_completed(futures):
-                on_row(future.result())
+                for row in future.result():
+                    on_row(row)
         finally:
             client.close()
             if cluster is not None:
                 cluster.close()
+
+
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.worker.multiprocessing-method": "fork",
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.interval": "2s",
+}
+"""A LocalCluster's settings: workers forked warm; no statistical profiler sampling the
+executions' stacks every 10 ms, a slower system monitor (both cost CPU beside the work)."""
+
+DASK_CHUNK = 4
+"""Executions per Dask task (an execution of the paper's campaign is ~30-80 ms of CPU)."""
+
+
+def warm(scenarios: Sequence[Scenario]) -> None:
+    """Import the planning libraries and load the scenarios' plans in this worker process."""
+    from paci_cli.run.replanning import warm_up
+    from paci_cli.sweep.execution import prepare
+
+    warm_up()
+    for scenario in scenarios:
+        prepare(scenario)
+
+
+def chunks(jobs: Sequence[Job], size: int) -> list[list[Job]]:
+    """The jobs in order, in lists of at most ``size``."""
+    items = list(jobs)
+    return [items[k : k + size] for k in range(0, len(items), size)]
+
+
+def execute_chunk(jobs: Sequence[Job]) -> list[dict[str, Any]]:
+    """Run a chunk of jobs one after the other (one Dask task); their rows in order."""
+    return [execute(job) for job in jobs]
