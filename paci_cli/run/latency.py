@@ -13,8 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-SETUP = 0.2e-3
-"""Fixed cost of an attempt [s]: building the planning problem and the collision world."""
+SETUP = 0.03e-3
+"""Fixed cost of an attempt [s]: placing the human in the kept collision worlds, the goal
+check's set-up (the worlds are no longer built per attempt: that was most of the 0.2 ms)."""
 
 COST_PER_GRIDPOINT = 100e-6
 """Retiming per TOPP-RA gridpoint [s]: densifying, the spline, TOPP-RA and the dense limit
@@ -26,14 +27,19 @@ CHECK_COST_PER_PAIR = 0.073e-6
 CHECK_COST_OVERHEAD = 2.0e-6
 """Cost of a validity check besides its pairs [s]: the Python callback, FK, placements."""
 
-MEASURED_CHECK_COST = {"edo": 7.5e-6}
+MEASURED_CHECK_COST = {"edo": 5.6e-6}
 """Cost of one validity check [s] measured per built-in robot model on the reference machine
 (2-core x86-64; a padded check against the scene and two inflated human capsules).
 
-The three costs were fitted (least squares of wall time on checks and gridpoints) over the
-online attempts of 12 long obstructions of customization A's segment 5 — 7.4 µs per check,
-101 µs per gridpoint, 0.15 ms setup; ``make bench`` refits them
-(``run.latency_model_fit``) so a drift shows."""
+The three costs were first fitted (least squares of wall time on checks and gridpoints) over
+the online attempts of 12 long obstructions of customization A's segment 5 — 7.4 µs per
+check, 101 µs per gridpoint, 0.15 ms setup. The attempts then got cheaper (one pair of
+collision worlds kept per scene, the human moved in place; a cheaper endpoint test): refitted
+on the 112 attempts of the paper campaign's 45 grid points (CPU time, least of 3 runs each,
+old and new code interleaved on the same loaded machine), a check costs 0.75 of what it did
+(6.9 against 9.2 µs there) and the setup fell from 0.6 to under 0.1 ms; the idle figures
+above scaled by those ratios give 5.6 µs and 0.03 ms. Retiming is unchanged (100 µs per
+gridpoint). ``make bench`` refits them (``run.latency_model_fit``) so a drift shows."""
 
 
 @dataclass(frozen=True, slots=True)
