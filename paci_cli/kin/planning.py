@@ -204,16 +204,29 @@ def padded_check(
 ) -> StateCheck:
     """Validity with :data:`PLANNING_MARGIN` clearance, relieved near tight endpoints.
 
-    ``padded``: ``world`` with that margin, when the caller keeps one (else it is built).
+    ``padded`` is ``world`` with that margin when the caller keeps one (the online planner
+    does, moving the human in place); by default it is built here. The endpoint test runs
+    only after a padded check failed, and only when an endpoint is tight.
     """
-    padded = padded if padded is not None else world.with_margin(PLANNING_MARGIN)
+    if padded is None:
+        padded = world.with_margin(PLANNING_MARGIN)
     tight = [p for p in (start, goal) if padded.in_collision(p)]
+    padded_collides = padded.in_collision
+    if not tight:
+
+        def clear(q: FloatArray) -> bool:
+            return not padded_collides(q)
+
+        return clear
 
     def free(q: FloatArray) -> bool:
-        if not padded.in_collision(q):
+        if not padded_collides(q):
             return True
-        near = any(float(np.linalg.norm(q - p)) < ENDPOINT_RELIEF for p in tight)
-        return near and not world.in_collision(q)
+        for p in tight:
+            d = q - p
+            if math.sqrt(float(d.dot(d))) < ENDPOINT_RELIEF:  # np.linalg.norm's arithmetic
+                return not world.in_collision(q)
+        return False
 
     return free
 
