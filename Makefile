@@ -95,3 +95,8 @@ lock: $(STAMP)
 
 clean:
 	rm -rf $(VENV) .mypy_cache .pytest_cache .ruff_cache out
+
+## sensing-example: regenerate examples/sensing (the operator motion as ROS 1/ROS 2 bags and CSV)
+.PHONY: sensing-example
+sensing-example: $(STAMP)
+	$(BIN)/python tools/make_sensing_example.py

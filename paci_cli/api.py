@@ -15,6 +15,7 @@ from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
     from paci_cli.human.sensor import SensorOptions
+    from paci_cli.human.sources.inputs import HumanInput
     from paci_cli.human.sources.summary import SourceSummary
     from paci_cli.human.synth import Obstruction
     from paci_cli.kin.robot import RobotModel
@@ -23,6 +24,7 @@ if TYPE_CHECKING:
     from paci_cli.results.directory import RunDirectory
     from paci_cli.results.summary import RunSummary
     from paci_cli.run.loop import RunOptions, RunResult
+    from paci_cli.run.recorder import RunRecorder
     from paci_cli.run.segment import SegmentRun
     from paci_cli.spec.validation import Resolution
     from paci_cli.sweep.executors import Executor
@@ -194,7 +196,6 @@ def run_plan_files(
     from paci_cli.human.sensor import SensorOptions
     from paci_cli.human.sources.inputs import human_input
     from paci_cli.run.loop import run_plan
-    from paci_cli.run.recorder import RunRecorder
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
@@ -205,13 +206,13 @@ def run_plan_files(
         human.close()
         raise
     try:
-        recorder = RunRecorder(out, robot.joint_names) if out is not None else None
+        recorder = _recorder(out, robot.joint_names, human)
     except BaseException:
         robot_backend.close()
         human.close()
         raise
     try:
-        result = run_plan(
+        return run_plan(
             plan,
             robot,
             human.sensor,
@@ -222,13 +223,23 @@ def run_plan_files(
             recorder,
             on_cycle,
         )
-        if out is not None:
-            human.record(out)  # a live source: what was received (docs/sensing.md)
-        return result
     finally:
         human.close()
         if recorder is not None:
             recorder.discard()  # a run that failed leaves no staging folder behind
+
+
+def _recorder(out: Path | None, joint_names: list[str], human: HumanInput) -> RunRecorder | None:
+    """The run directory's writer; with a live source it also keeps what was received."""
+    if out is None:
+        return None
+    from paci_cli.run.recorder import RunRecorder
+
+    if not human.live:
+        return RunRecorder(out, joint_names)
+    from paci_cli.run.received import LiveRunRecorder
+
+    return LiveRunRecorder(out, joint_names, human.record)
 
 
 def read_run_summary(folder: Path) -> RunSummary:

@@ -47,6 +47,8 @@ def _json_value(value: Any) -> Any:
 
 RUN_FILES = frozenset({"summary.json", "events.jsonl", "telemetry.csv", "sensed.csv"})
 """What a run directory holds; a folder with anything else is never replaced."""
+OPTIONAL_FILES = frozenset({"received.csv", "sensing.json"})
+"""What a run directory may also hold: a live human source's record (run/received.py)."""
 
 
 def _check_target(out: Path) -> None:
@@ -58,7 +60,7 @@ def _check_target(out: Path) -> None:
             names = {p.name for p in out.iterdir()}
         except OSError as exc:
             raise output_error(out, exc) from None
-        others = sorted(names - RUN_FILES)
+        others = sorted(names - RUN_FILES - OPTIONAL_FILES)
         if others:
             raise OutputError(
                 f"cannot write the run directory {out}: it holds other files ({others[0]}, ...) "

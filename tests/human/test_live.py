@@ -11,6 +11,8 @@ import json
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from paci_cli.errors import UserError
 from paci_cli.human.sources.fake_tracker import FakeTracker, bag_messages
@@ -182,3 +184,68 @@ def test_a_lost_connection_and_a_bad_message_are_faults(live):
     fresh.receive(_markers({0: 0.5}, clock.now))
     fresh.closed()
     assert fresh.read(0.0).fault == "the rosbridge connection closed"
+
+
+@pytest.mark.timeout(120)
+def test_trace_show_listens_to_a_live_source_and_import_refuses_it(recording, tmp_path):
+    from paci_cli.human.sources.files import import_source, read_source
+
+    tracker, url = _serve(recording)
+    try:
+        summary = read_source(url, MAP, listen=1.0)
+        with pytest.raises(UserError, match="is live: nothing to import"):
+            import_source(url, MAP, tmp_path / "t.csv")
+    finally:
+        tracker.stop()
+    assert summary.kind == "rosbridge" and [p.name for p in summary.people] == ["p0"]
+    assert summary.details["messages"] >= 1 and summary.details["problem"] is None
+    assert not (tmp_path / "t.csv").exists()
+
+
+# -- the safety invariant, on random scenes -------------------------------------------------
+step = st.tuples(
+    st.floats(0.0, 0.4),  # clock advance before the step [s]
+    st.booleans(),  # a message arrives
+    st.dictionaries(st.integers(0, 2), st.booleans(), max_size=3),  # person -> wrist seen
+)
+
+
+@given(steps=st.lists(step, min_size=1, max_size=25))
+def test_a_fault_exactly_when_the_source_is_silent_or_a_tracked_part_is_stale(steps):
+    clock = Clock()
+    sensor = LiveSensor(load_mapping(MAP), stale_after=0.5, clock=clock)
+    refreshed: dict[str, float] = {}  # the model: part -> last refresh, for people on the scene
+    last = None
+    for advance, arrives, people in steps:
+        clock.now += advance
+        if arrives:
+            message = _markers({p: 0.5 for p in people}, clock.now)
+            message["markers"] = [
+                m for m in message["markers"] if m["id"] % 100 == 13 or people[m["id"] // 100]
+            ]
+            sensor.receive(message)
+            last = clock.now
+            refreshed = {k: v for k, v in refreshed.items() if int(k[1]) in people}
+            refreshed.update({f"p{p}/forearm": clock.now for p, wrist in people.items() if wrist})
+        reading = sensor.read(0.0)
+        if last is None:
+            assert reading.fault == "no message received"
+            continue
+        stale = clock.now - last > 0.5 or any(clock.now - t > 0.5 for t in refreshed.values())
+        assert (reading.fault is not None) == stale, (reading.fault, refreshed, clock.now)
+        assert set(reading.names) == set(refreshed)
+
+
+@pytest.mark.timeout(120)
+def test_a_live_run_directory_is_replaced_whole_by_the_next_run(recording, tmp_path):
+    out = tmp_path / "again"
+    for _ in range(2):
+        tracker, url = _serve(recording)
+        try:
+            result = _run_live(url, out, max_time=1.0)
+        finally:
+            tracker.stop()
+        assert result.status == "timeout"
+    assert {"received.csv", "sensing.json", "summary.json"} <= {p.name for p in out.iterdir()}
+    replay = run(out / "received.csv", max_time=1.0)  # what was received replays as a trace
+    assert replay.status == "timeout"

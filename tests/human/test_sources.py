@@ -59,14 +59,7 @@ def run(human: str | Path | None, human_map: Path | None = None, **options):
 
 
 def _mcap(tmp_path: Path) -> Path:
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location(
-        "make_sensing_example", EXAMPLES.parent / "tools" / "make_sensing_example.py"
-    )
-    assert spec is not None and spec.loader is not None
-    tool = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(tool)
+    tool = _tool()
     target = tmp_path / "operator-mcap"
     write_bag(target, "mcap", tool.TOPIC, tool.MSGTYPE, tool.messages(load_mapping(MAP)))
     return target
@@ -83,7 +76,7 @@ def test_the_same_motion_as_csv_ros1_ros2_and_mcap_gives_the_same_decisions(tmp_
         assert result.summary.total_time == csv.summary.total_time
 
 
-def test_trace_import_writes_the_committed_csv_and_the_tool_the_committed_bag(tmp_path):
+def test_trace_import_writes_the_committed_csv(tmp_path):
     out = tmp_path / "t.csv"
     args = ["trace", "import", str(SENSING / "operator-ros2"), "--map", str(MAP), "-o", str(out)]
     result = runner.invoke(app, args)
@@ -333,3 +326,107 @@ def test_the_distance_is_to_the_nearest_part_of_anyone(edo, people):
 
     everyone = distance([c for person in people for c in person])
     assert everyone == pytest.approx(min(distance(person) for person in people), abs=1e-9)
+
+
+def _tool():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "make_sensing_example", EXAMPLES.parent / "tools" / "make_sensing_example.py"
+    )
+    assert spec is not None and spec.loader is not None
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    return tool
+
+
+@pytest.mark.parametrize(
+    ("storage", "committed"), [("ros1", "operator.bag"), ("db3", "operator-ros2")]
+)
+def test_the_tool_writes_the_committed_bags_byte_for_byte(tmp_path, storage, committed):
+    tool = _tool()
+    target = tmp_path / committed
+    write_bag(target, storage, tool.TOPIC, tool.MSGTYPE, tool.messages(load_mapping(MAP)))
+    if storage == "ros1":
+        assert target.read_bytes() == (SENSING / committed).read_bytes()
+    else:
+        for name in ("metadata.yaml", f"{committed}.db3"):
+            assert (target / name).read_bytes() == (SENSING / committed / name).read_bytes()
+
+
+def test_the_db3_file_itself_names_its_bag_folder():
+    trace, info = read_bag(SENSING / "operator-ros2" / "operator-ros2.db3", load_mapping(MAP))
+    assert info.messages == 181 and trace.people() == ["p0", "p1"]
+
+
+def _pose_and_tf_map(tmp_path: Path, message: str) -> Path:
+    text = (
+        f"version: 1\nmessage: {message}\n"
+        "joints: {0: elbow, 1: wrist}\n"
+        "parts:\n  - {name: forearm, from: elbow, to: wrist, radius: 0.04}\n"
+    )
+    return write(tmp_path, f"{message}.yaml", text)
+
+
+def test_pose_array_and_tf_bags_are_read(tmp_path):
+    stamp = {"sec": 10, "nanosec": 0}
+    poses = [
+        {
+            "header": {"stamp": {"sec": 10 + k, "nanosec": 0}},
+            "poses": [{"position": {"x": 0.5, "y": 0.0, "z": 0.1}}, {"position": {"x": 0.7}}],
+        }
+        for k in range(3)
+    ]
+    bag = tmp_path / "poses.bag"
+    write_bag(
+        bag, "ros1", "/arm", "geometry_msgs/msg/PoseArray", [(k, m) for k, m in enumerate(poses)]
+    )
+    trace, info = read_bag(bag, load_mapping(_pose_and_tf_map(tmp_path, "pose_array")))
+    assert info.msgtype == "geometry_msgs/msg/PoseArray"
+    assert trace.parts["p0/forearm"].times == [0.0, 1.0, 2.0]
+    assert trace.parts["p0/forearm"].starts[0] == (0.5, 0.0, 0.1)
+    transforms = [
+        {
+            "transforms": [
+                {
+                    "header": {"stamp": stamp},
+                    "child_frame_id": f"bob/{joint}",
+                    "transform": {"translation": {"x": x}, "rotation": {"w": 1.0}},
+                }
+                for joint, x in (("elbow", 0.3), ("wrist", 0.5))
+            ]
+        }
+    ]
+    bag = tmp_path / "tf"
+    write_bag(bag, "db3", "/tf", "tf2_msgs/msg/TFMessage", [(1, transforms[0])])
+    trace, _ = read_bag(bag, load_mapping(_pose_and_tf_map(tmp_path, "tf")))
+    assert list(trace.parts) == ["bob/forearm"]
+    wrong = _pose_and_tf_map(tmp_path, "marker_array")
+    with pytest.raises(BagFileError, match="the map reads marker_array but '/tf' carries"):
+        read_bag(bag, load_mapping(wrong))
+
+
+def test_paci_run_takes_a_bag_and_its_map(tmp_path):
+    out = tmp_path / "run"
+    args = ["run", str(sensing_plan()), "--human", str(SENSING / "operator.bag")]
+    result = runner.invoke(app, [*args, "--map", str(MAP), "--out", str(out), "--quiet"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert [s["stops"] for s in summary["segments"]] == [0, 1]
+    missing = runner.invoke(app, [*args, "--out", str(out), "--quiet"])
+    assert missing.exit_code == 1 and "--map: error[source]: a rosbag source needs --map" in (
+        missing.output
+    )
+
+
+def test_an_oversized_message_is_refused_by_index(tmp_path, monkeypatch):
+    from paci_cli.human.sources import rosbag
+
+    bag = _bag(tmp_path, [_arm(0, 0.5, 0.0), {"markers": [_marker(13, 0.5)] * 50}])
+    monkeypatch.setattr(rosbag, "MAX_MESSAGE_BYTES", 1000)
+    with pytest.raises(BagFileError) as caught:
+        read_bag(bag, load_mapping(MAP), "b.bag")
+    text = caught.value.diagnostics[0].format_text()
+    assert text.startswith("b.bag:2:0: error[bag]: message 2 cannot be decoded: ") and (
+        "paci decodes at most 1000" in text
+    )

@@ -28,16 +28,18 @@ class HumanInput:
     live: bool = False
 
     def record(self, folder: Path) -> None:
-        """Write what a live source received into the run directory ``folder``."""
+        """Write what a live source received into ``folder`` (the run's staging folder)."""
         rows = getattr(self.sensor, "rows", None)
-        if not self.live or rows is None or not folder.is_dir():
+        if not self.live or rows is None:
             return
         import json
 
         from paci_cli.human.trace import write_trace
         from paci_cli.io import atomic_write_text
 
-        write_trace(folder / "received.csv", list(rows))
+        with self.sensor.lock:  # type: ignore[attr-defined]
+            received = list(rows)
+        write_trace(folder / "received.csv", received)
         diagnostics: dict[str, Any] = self.sensor.diagnostics()  # type: ignore[attr-defined]
         atomic_write_text(
             folder / "sensing.json", json.dumps(diagnostics, indent=2, sort_keys=True) + "\n"

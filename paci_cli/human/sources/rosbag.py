@@ -21,6 +21,8 @@ MAX_BAG_BYTES = 256 << 20
 """Largest bag paci reads [bytes] (all files of a ROS 2 bag folder together)."""
 MAX_MESSAGES = 200_000
 """Most messages paci reads from the skeleton topic."""
+MAX_MESSAGE_BYTES = 4 << 20
+"""Largest serialised message paci decodes [bytes]."""
 SUFFIXES = (".bag", ".db3", ".mcap")
 """File names the rosbag source claims (and ROS 2 bag folders with a metadata.yaml)."""
 
@@ -150,6 +152,8 @@ def read_bag(
                 if item is None:
                     break
                 connection, logtime, raw = item
+                if len(raw) > MAX_MESSAGE_BYTES:
+                    raise ValueError(f"{len(raw)} bytes; paci decodes at most {MAX_MESSAGE_BYTES}")
                 message = reader.deserialize(raw, connection.msgtype)
             except Exception as exc:
                 raise _fail(name, index, f"message {index} cannot be decoded: {exc}") from None
