@@ -10,6 +10,8 @@ from __future__ import annotations
 import random
 from pathlib import Path
 
+import numpy as np
+
 from paci_cli.human.sources.bagwriter import write_bag
 from tests.conftest import EXAMPLES
 from tests.fuzz import mutators
@@ -80,3 +82,20 @@ def test_mutated_messages(tmp_path: Path) -> None:
         return [(shown, problems(shown, [str(path), str(map_path)]))]
 
     _fuzz(examples(30), tmp_path, case)
+
+
+def test_mutated_live_messages_become_faults_never_crashes() -> None:
+    from paci_cli.human.sources.mapping import mapping_from_data
+    from paci_cli.human.sources.rosbridge import LiveSensor
+
+    mapping = mapping_from_data(mutators.yaml.safe_load(MAP), "map.yaml")
+    values = [float("nan"), float("inf"), 1e300, -1, 0, 2**70, "x", None, [], {}, True, 3, 2]
+    for seed in range(examples(200)):
+        rng = random.Random(seed)
+        sensor = LiveSensor(mapping, stale_after=0.5, clock=lambda: 100.5)
+        sensor.receive(_message(5))
+        sensor.receive(mutators.data_mutate(_message(5), rng, values))
+        reading = sensor.read(0.0)  # a bad message or stamp is a fault, never an exception
+        assert reading.fault is None or isinstance(reading.fault, str)
+        assert len(reading.names) == reading.capsules.radii.shape[0]
+        assert np.all(np.isfinite(reading.capsules.starts)) and np.all(reading.capsules.radii > 0)
