@@ -103,3 +103,21 @@ def test_a_plan_without_prediction_serialises_as_before():
     used = ref.model_copy(update={"predictor": "kalman", "horizon": 0.5}).model_dump(mode="json")
     assert (used["predictor"], used["horizon"]) == ("kalman", 0.5)
     assert BehaviorRef.model_validate(used).horizon == 0.5
+
+
+@pytest.mark.slow
+def test_a_run_with_prediction_is_a_pure_function_of_its_inputs_and_seed(tmp_path):
+    def run(name):
+        out = tmp_path / name
+        run_plan_files(
+            example_plan_file(),
+            EXAMPLES / "traces" / "case3.csv",
+            out,
+            RunOptions(confirm_after=2.0, seed=4, prediction=PredictionOverride("kalman", 0.5)),
+            SensorOptions(seed=4),
+        )
+        return {f: (out / f).read_bytes() for f in RUN_FILES}
+
+    first, second = run("a"), run("b")
+    assert first == second
+    assert b'"prediction"' in first["summary.json"]
