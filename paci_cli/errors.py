@@ -75,6 +75,10 @@ CODES: dict[str, str] = {
     "sweep-results": "a sweep's results.csv that is damaged or holds rows of another sweep",
     "angle-units": "angles that look written in the other unit (radians in a degrees file)",
     "unknown-predictor": "a predictor of the human's motion that is not registered",
+    "bag": "a ROS bag that cannot be read, lacks the skeleton topic, or holds a bad message",
+    "source": "a --human source no kind reads, that is unreachable, or lacks its --map",
+    "tune-space": "a tuning space, objective or constraint that cannot be searched (empty range)",
+    "tune-study": "a tuning study that is missing, unreadable or was made with other settings",
 }
 
 
