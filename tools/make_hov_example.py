@@ -79,7 +79,7 @@ def make_traces() -> list[Path]:
     grid = build_grid(
         [load_trace(p) for p in paths[:BUILD]],
         0.04,
-        [0.05, 0.15],
+        [0.05, 0.5],
         exclude=("torso",),
         window=(round(start_s, 3), round(start_s + 20.0, 3)),
     )

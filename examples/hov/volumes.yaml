@@ -3,7 +3,7 @@ version: 1
 kind: voxels
 voxel: 0.04
 origin: [-2.0, -2.0, -2.0]
-thresholds: [0.05, 0.15]
+thresholds: [0.05, 0.5]
 samples: 2000
 traces: 10
 window: [10.64, 30.64]

@@ -92,6 +92,12 @@ def show(
             f"  extent [m]: x {lo[0]:.2f}..{hi[0]:.2f}, y {lo[1]:.2f}..{hi[1]:.2f}, "
             f"z {lo[2]:.2f}..{hi[2]:.2f}"
         )
+    if occupancy.timed:
+        span = "" if occupancy.horizon is None else f" over {occupancy.horizon:g} s"
+        print(
+            f"  timelines: {len(occupancy.episodes)} occupations in {occupancy.traces} "
+            f"building trace(s){span}"
+        )
     for threshold in occupancy.thresholds:
         cells = occupancy.above(threshold)
         volume = (
@@ -125,10 +131,10 @@ def check(
     )
     columns = ("candidate", "nominal", "stops p/s", "detours p/s", "predicted", "simulated")
     for column in (*columns, "95 % CI", "error", ""):
-        table.add_column(column, justify="right")
+        table.add_column(column, justify="right" if column else "left")
     for r in rows:
         if "simulated" not in r:
-            table.add_row(r["label"], r["reason"] or "infeasible", *[""] * 7)
+            table.add_row(r["label"], *["-"] * 7, r["reason"] or "infeasible")
             continue
         marks = [w for w, on in (("chosen", r["chosen"]), ("fastest", r["best"])) if on]
         failed = sum(s != "completed" for s in r["statuses"])

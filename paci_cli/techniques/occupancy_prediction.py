@@ -38,8 +38,8 @@ MIN_DISTANCE = 1e-3
 """Distances below this [m] count as this in the costs."""
 DETOUR_CONTROLLERS = ("reconnect", "replan")
 """Controllers that take the robot around the operator."""
-EVERY = 3
-"""Distances are computed on every third trajectory sample."""
+EVERY = 5
+"""Distances are computed on every fifth trajectory sample (0.05 s at the default step)."""
 
 
 @dataclass(frozen=True)
@@ -328,17 +328,21 @@ def _replay(
     around = [table[name] for name in DETOUR_CONTROLLERS if name in table]
     s = tau = at_rest = delay = 0.0
     sigma, blocked, clear_since, since = 1.0, False, -1.0, 0.0
-    last_sample, last_limit = len(picks) - 1, len(rate_limits) - 1
+    last_sample, last_tick_row = len(picks) - 1, len(tick_rows) - 1
+    stop_at, resume_beyond = reaction.reaction, reaction.reaction + RESUME_HYSTERESIS
+    per_sample, per_pick, per_tick = 1.0 / step, 1.0 / (step * EVERY), 1.0 / period
+    end = nominal - 1e-9
     for _ in range(budget):
-        if s >= nominal - 1e-9:
+        if s >= end:
             return tau, at_rest, False
-        here = min(int(s / step + 0.5), last_limit)
-        sample = min(int(s / step / EVERY + 0.5), last_sample)
-        d = nearest[tick_rows[min(int(tau / period + 1e-9), len(tick_rows) - 1)]][sample]
-        if sigma <= 0.0 and blocked and d <= reaction.reaction + RESUME_HYSTERESIS:
+        here = int(s * per_sample + 0.5)
+        sample = int(s * per_pick + 0.5)
+        sample = sample if sample < last_sample else last_sample
+        tick = int(tau * per_tick + 1e-9)
+        d = nearest[tick_rows[tick if tick < last_tick_row else last_tick_row]][sample]
+        if blocked and sigma <= 0.0 and d <= resume_beyond:
             # at rest and held until the next sensor sample: jump there (or to the switch)
             wait = _waiting(stop_cost, around, d, delay, tau - since, dt)
-            tick = int(tau / period + 1e-9)
             n = max(1, math.ceil(((tick + 1) * period - tau) / dt - 1e-9))
             if wait is not None and wait < n:
                 tau, at_rest = tau + wait * dt, at_rest + wait * dt
@@ -353,23 +357,25 @@ def _replay(
             if best < current - (SWITCH_MARGIN * abs(current) + 0.01):
                 # stop (if still moving), plan, go around: the rest of the path plus the extra
                 stopping = sigma / rate_limits[here]
-                rest = nominal - s
-                return tau + stopping + rest + reaction.detour_extra, at_rest, True
-        if d <= reaction.reaction:
+                return tau + stopping + (nominal - s) + reaction.detour_extra, at_rest, True
+        if d <= stop_at:
             blocked, clear_since = True, -1.0
         elif blocked:
-            if d > reaction.reaction + RESUME_HYSTERESIS:
-                clear_since = tau if clear_since < 0 else clear_since
+            if d > resume_beyond:
+                if clear_since < 0:
+                    clear_since = tau
                 if tau - clear_since >= RESUME_DWELL:
                     blocked = False
             else:
                 clear_since = -1.0
-        target = 0.0 if blocked else 1.0
         change = rate_limits[here] * dt
-        sigma = min(target, sigma + change) if target > sigma else max(target, sigma - change)
-        if sigma <= 0.0 and blocked:
-            at_rest += dt
-            delay += dt
+        if blocked:
+            sigma = sigma - change if sigma > change else 0.0
+            if sigma <= 0.0:
+                at_rest += dt
+                delay += dt
+        elif sigma < 1.0:
+            sigma = sigma + change if sigma + change < 1.0 else 1.0
         s += sigma * dt
         tau += dt
     return tau, at_rest, False

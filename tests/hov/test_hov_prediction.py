@@ -175,3 +175,19 @@ def test_the_example_shows_the_benefit(tmp_path):
     assert len(simulated) >= 2 and all(s == "completed" for r in simulated for s in r["statuses"])
     assert chosen["best"] and chosen["error"] <= 0.10
     assert chosen["simulated"] < ignore["simulated"]
+
+
+def test_hov_check_prints_the_breakdown_and_a_verdict(tmp_path):
+    from typer.testing import CliRunner
+
+    from paci_cli.api import compile_task
+    from paci_cli.cli.app import app
+
+    plan = tmp_path / "hov.plan.json"
+    compile_task(EXAMPLES / "hov" / "task.yaml", plan)
+    traces = [str(EXAMPLES / "hov" / f"trace{k:02d}.csv") for k in (10, 12)]
+    args = ["hov", "check", str(plan), "--segment", "transfer-A-C"]
+    result = CliRunner().invoke(app, [*args, "--human", traces[0], "--human", traces[1]])
+    assert result.exit_code == 0, result.output
+    assert "stops p/s" in result.stdout and "the same path as" in result.stdout
+    assert "chosen (avoid p>=0.05): the fastest of 2 distinct feasible" in result.stdout
