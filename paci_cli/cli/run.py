@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from paci_cli.cli.boundary import boundary
-from paci_cli.cli.options import PlanningBudget, PlanningLatency
+from paci_cli.cli.options import Horizon, PlanningBudget, PlanningLatency, Predict
 from paci_cli.cli.options import planning_latency as parse_planning_latency
 
 
@@ -37,9 +37,21 @@ def run(
     plan: Annotated[Path, typer.Argument(help="A compiled plan.", show_default=False)],
     out: Annotated[Path, typer.Option("--out", "-o", help="Run directory to write.")],
     human: Annotated[
+        str | None,
+        typer.Option(
+            "--human",
+            help="Human source: a trace (CSV), a bag (.bag, .db3, .mcap) or "
+            "rosbridge://HOST:PORT/TOPIC (live); without it the cell is empty.",
+            show_default=False,
+        ),
+    ] = None,
+    human_map: Annotated[
         Path | None,
         typer.Option(
-            "--human", help="Human trace (CSV); without it the cell is empty.", show_default=False
+            "--map",
+            help="Sensing map of a bag or live source: tracker joints to body parts "
+            "(docs/sensing.md).",
+            show_default=False,
         ),
     ] = None,
     rate: Annotated[float, typer.Option(help="Control rate [Hz].", min=1, max=10000)] = 100.0,
@@ -47,11 +59,18 @@ def run(
     sensor_noise: Annotated[float, typer.Option(help="Uniform noise ± [m].", min=0)] = 0.01,
     sensor_latency: Annotated[float, typer.Option(help="Sensor latency [s].", min=0)] = 0.0,
     stale_after: Annotated[
-        float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
+        float | None,
+        typer.Option(
+            help="A part not refreshed this long [s] is a fault (a live source: also silence "
+            "or message age; 0.5 s without it).",
+            min=0.01,
+        ),
     ] = None,
     seed: Annotated[int, typer.Option(help="Seed of the sensor noise and online planners.")] = 0,
     planning_budget: PlanningBudget = None,
     planning_latency: PlanningLatency = "model",
+    predict: Predict = None,
+    horizon: Horizon = None,
     backend: Annotated[
         str, typer.Option(help="Robot backend (paci kinds lists them with their options).")
     ] = "sim",
@@ -91,6 +110,7 @@ def run(
     """Execute a plan against a human trace (or an empty cell); write the run directory."""
     from paci_cli.api import run_plan_files
     from paci_cli.cli.render_run import print_run_table
+    from paci_cli.human.prediction.separation import override_of
     from paci_cli.human.sensor import sensor_options
     from paci_cli.plan.io import check_plan_file_fresh
     from paci_cli.run.loop import RunOptions
@@ -115,19 +135,22 @@ def run(
         confirm_after=confirm_after,
         online_planning=OnlinePlanning(latency=parse_planning_latency(planning_latency)),
         planning_budget=planning_budget,
+        prediction=override_of(predict, horizon),
     )
     sensor = sensor_options(sensor_rate, sensor_noise, sensor_latency, stale_after, seed)
     from rich.console import Console
 
     console = Console(stderr=True)
     if quiet or not console.is_terminal:
-        result = run_plan_files(plan, human, out, options, sensor, None, backend, settings)
+        result = run_plan_files(
+            plan, human, out, options, sensor, None, backend, settings, human_map
+        )
     else:
         from paci_cli.cli.render_run import LiveRunView
 
         with LiveRunView(console) as view:
             result = run_plan_files(
-                plan, human, out, options, sensor, view.update, backend, settings
+                plan, human, out, options, sensor, view.update, backend, settings, human_map
             )
     if not quiet:
         print_run_table(result.summary)

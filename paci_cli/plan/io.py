@@ -17,8 +17,9 @@ from pydantic import ValidationError
 
 from paci_cli.errors import Diagnostic, PlanFileError
 from paci_cli.io import InputError, atomic_write_text, read_bytes_bounded
+from paci_cli.plan.canonical import dumps_plan
 from paci_cli.plan.checks import PlanInvalid, validate_plan
-from paci_cli.plan.model import PLAN_FORMAT, PLAN_VERSION, Plan
+from paci_cli.plan.model import PLAN_FORMAT, PLAN_VERSION, Plan, TrajectoryRef
 
 MAX_PLAN_BYTES = 64 << 20
 """Largest plan file paci reads [bytes]."""
@@ -27,7 +28,7 @@ BUILTIN_PREFIX = "paci:robots/"
 
 
 def _canonical(data: dict[str, Any]) -> str:
-    return json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return dumps_plan(data)  # json.dumps(data, sort_keys=True, separators=(",", ":")), faster
 
 
 def content_hash(data: dict[str, Any]) -> str:
@@ -80,17 +81,62 @@ def _localized(data: dict[str, Any]) -> dict[str, Any]:
     return {**data, "robot": {**robot, "description": {**description, "base_dir": str(folder)}}}
 
 
+_HASH_KEY = "content_sha256"
+
+
+_NO_TRAJECTORIES: Any = {
+    "segments": {"__all__": {"trajectory": True, "candidates": {"__all__": {"trajectory"}}}}
+}
+
+
+def _trajectory_data(trajectory: TrajectoryRef | None) -> dict[str, Any] | None:
+    """A trajectory's JSON data, sharing its lists (floats already: nothing to convert)."""
+    if trajectory is None:
+        return None
+    return {name: getattr(trajectory, name) for name in TrajectoryRef.model_fields}
+
+
+def _plan_data(plan: Plan) -> dict[str, Any]:
+    """``plan.model_dump(mode="json")`` without copying the trajectories' numbers."""
+    data = plan.model_dump(mode="json", exclude=_NO_TRAJECTORIES)
+    for segment, dumped in zip(plan.segments, data["segments"], strict=True):
+        dumped["trajectory"] = _trajectory_data(segment.trajectory)
+        for candidate, out in zip(segment.candidates, dumped["candidates"], strict=True):
+            out["trajectory"] = _trajectory_data(candidate.trajectory)
+    return data
+
+
+def _sealed_text(plan: Plan) -> tuple[str, str]:
+    """The plan file's text and its ``content_sha256``, from one canonical serialisation.
+
+    The key ``content_sha256`` sorts before every other top-level key, so the file is the
+    canonical body with that one entry spliced in at the front: the same bytes as
+    serialising the sealed data again.
+    """
+    data = _portable(_plan_data(plan))
+    data.pop(_HASH_KEY, None)
+    body = _canonical(data)
+    digest = hashlib.sha256(body.encode()).hexdigest()
+    if not data or min(data) < _HASH_KEY:  # pragma: no cover - the Plan model's keys sort after
+        data[_HASH_KEY] = digest
+        return _canonical(data) + "\n", digest
+    return f'{{"{_HASH_KEY}":"{digest}",{body[1:]}\n', digest
+
+
 def seal(plan: Plan) -> Plan:
     """Return the plan with its ``content_sha256`` filled in (over its portable form)."""
-    data = _portable(plan.model_dump(mode="json"))
-    return plan.model_copy(update={"content_sha256": content_hash(data)})
+    return plan.model_copy(update={_HASH_KEY: _sealed_text(plan)[1]})
 
 
-def write_plan(plan: Plan, path: Path) -> None:
-    """Write a sealed, portable plan atomically (a reader never sees a partial file)."""
-    data = _portable(plan.model_dump(mode="json"))
-    data["content_sha256"] = content_hash(data)
-    atomic_write_text(path, _canonical(data) + "\n")
+def write_plan(plan: Plan, path: Path) -> Plan:
+    """Write a sealed, portable plan atomically (a reader never sees a partial file).
+
+    Returns:
+        The plan with its ``content_sha256`` filled in (what :func:`seal` returns).
+    """
+    text, digest = _sealed_text(plan)
+    atomic_write_text(path, text)
+    return plan.model_copy(update={_HASH_KEY: digest})
 
 
 def _problem(
