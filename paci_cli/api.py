@@ -418,10 +418,16 @@ def init_edo(
 
 
 def check_hov(
-    plan_path: Path, segment: str, traces: list[Path], confirm_after: float = 2.0, seed: int = 0
+    plan_path: Path,
+    segment: str,
+    traces: list[Path],
+    confirm_after: float = 2.0,
+    seed: int = 0,
+    sensor_rate: float | None = None,
 ) -> list[dict[str, Any]]:
     """Simulate every candidate of an occupancy segment against held-out traces.
 
+    ``sensor_rate`` [Hz]: the emulated sensor's (None: its default, the technique's default).
     See :func:`paci_cli.run.occupancy_check.check_candidates`.
     """
     from paci_cli.human.trace import load_trace
@@ -430,7 +436,9 @@ def check_hov(
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
     loaded = [load_trace(t, str(t)) for t in traces]
-    return check_candidates(plan, robot, segment, loaded, confirm_after, seed, str(plan_path))
+    return check_candidates(
+        plan, robot, segment, loaded, confirm_after, seed, str(plan_path), sensor_rate
+    )
 
 
 def import_trace(source: str, map_path: Path | None, out: Path) -> SourceSummary:

@@ -117,6 +117,14 @@ def check(
     confirm_after: Annotated[
         float, typer.Option(help="Emulated operator at waits [s].", min=0)
     ] = 2.0,
+    sensor_rate: Annotated[
+        float | None,
+        typer.Option(
+            help="Emulated sensor rate [Hz]; give the technique's sensor_rate if not 5.",
+            min=0.1,
+            max=1000.0,
+        ),
+    ] = None,
 ) -> None:
     """Predicted vs simulated execution time of every candidate, on held-out traces."""
     from rich.console import Console
@@ -124,7 +132,7 @@ def check(
 
     from paci_cli.api import check_hov
 
-    rows = check_hov(plan, segment, human, confirm_after)
+    rows = check_hov(plan, segment, human, confirm_after, sensor_rate=sensor_rate)
     table = Table(
         title=f"{segment}: predicted (building traces) vs simulated (held-out, {len(human)}) [s]",
         title_justify="left",
