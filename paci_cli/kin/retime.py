@@ -4,7 +4,8 @@ The path (a densified joint polyline) becomes a cubic spline in the joint-space 
 finds the fastest profile along it that keeps |qd| <= v_max and |qdd| <= a_max, starting and ending
 at rest. ``ParametrizeConstAccel`` is used because the default ``ParametrizeSpline`` overshoots the
 acceleration limit by 16-19 % between gridpoints (PITFALLS.md). toppra is imported here only,
-without the matplotlib it would import (:mod:`paci_cli.kin.toppra_import`).
+without the matplotlib and scipy.interpolate it would import (:mod:`paci_cli.kin.toppra_import`);
+the spline is :class:`paci_cli.kin.spline.CubicPath`, toppra's ``SplineInterpolator`` exactly.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from paci_cli.kin.robot import FloatArray
+from paci_cli.kin.spline import CubicPath
 from paci_cli.kin.toppra_import import import_toppra
 
 
@@ -224,7 +226,6 @@ def retime_path(
     Raises:
         RetimeFailed: TOPP-RA failed.
     """
-    toppra = import_toppra()
     options = options or RetimeOptions()
     steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
     keep = np.concatenate([[True], steps > 1e-9])
@@ -232,7 +233,7 @@ def retime_path(
     if len(path) < 2:
         return hold(path[0], 0.0, options.step)
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
-    spline = toppra.SplineInterpolator(s, path)
+    spline = CubicPath(s, path)  # toppra.SplineInterpolator(s, path), bit for bit
     count = _gridpoint_count(float(s[-1]), options)
     gridpoints = np.linspace(0.0, s[-1], count)
     gridpoints[-1] = spline.path_interval[1]

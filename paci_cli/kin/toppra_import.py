@@ -1,10 +1,12 @@
-"""toppra, imported without the matplotlib it loads for its plotting helpers.
+"""toppra, imported without the matplotlib and scipy.interpolate it loads and paci does not use.
 
-``import toppra`` imports ``matplotlib.pyplot`` (about 0.3 s of CPU, a quarter of a cold
-``paci compile``) for plotting methods paci never calls. :func:`import_toppra` imports it
-while ``matplotlib`` and ``matplotlib.pyplot`` are stand-ins that import the real modules on
-first use, then takes the stand-ins out of ``sys.modules``: toppra's own plotting still works if
-anyone calls it, and every other importer of matplotlib gets the real package.
+``import toppra`` imports ``matplotlib.pyplot`` (about 0.3 s of CPU) for plotting methods, and
+``scipy.interpolate`` (about 0.25 s beyond ``scipy.linalg``) for its interpolators; paci retimes
+along its own spline (:mod:`paci_cli.kin.spline`) and never plots with toppra, and together they
+were half of a cold ``paci compile``. :func:`import_toppra` imports toppra while those modules
+are stand-ins, then takes the stand-ins out of ``sys.modules``: what toppra took from them loads
+the real module on first use (so all of toppra still works), and every other importer gets the
+real package.
 """
 
 from __future__ import annotations
@@ -16,34 +18,68 @@ import types
 from typing import Any
 
 _LOCK = threading.Lock()
-_STAND_INS = ("matplotlib", "matplotlib.pyplot")
 
 
-class _OnFirstUse(types.ModuleType):
-    """A module that imports the real one of its name when an attribute is first asked for."""
+def _real(module: str) -> Any:
+    real = importlib.import_module(module)
+    if isinstance(real, _StandIn):  # asked for during toppra's own import: not available
+        raise ImportError(f"{module} is standing in while toppra is imported")
+    return real
+
+
+class _Deferred:
+    """A name taken from a stand-in: the real object, loaded when it is first used."""
+
+    def __init__(self, module: str, name: str) -> None:
+        self._module = module
+        self._name = name
+
+    def _target(self) -> Any:
+        return getattr(_real(self._module), self._name)
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self._target()(*args, **kwargs)
 
     def __getattr__(self, name: str) -> Any:
         if name.startswith("__"):
             raise AttributeError(name)
-        real = importlib.import_module(self.__name__)
-        if real is self:  # still standing in (during toppra's own import): nothing to give
+        return getattr(self._target(), name)
+
+
+class _StandIn(types.ModuleType):
+    """A module whose every name is :class:`_Deferred` to the real module of its name."""
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("__"):
             raise AttributeError(name)
-        return getattr(real, name)
+        return _Deferred(self.__name__, name)
+
+
+def _stand_ins() -> dict[str, types.ModuleType]:
+    """Stand-ins for matplotlib, matplotlib.pyplot and scipy.interpolate not imported yet."""
+    out: dict[str, types.ModuleType] = {}
+    if "matplotlib" not in sys.modules:
+        package = _StandIn("matplotlib")
+        package.__path__ = []  # a package: the import system accepts its submodule
+        pyplot = _StandIn("matplotlib.pyplot")
+        package.pyplot = pyplot  # type: ignore[attr-defined]
+        out.update({"matplotlib": package, "matplotlib.pyplot": pyplot})
+    if "scipy.interpolate" not in sys.modules:
+        out["scipy.interpolate"] = _StandIn("scipy.interpolate")
+    return out
 
 
 def import_toppra() -> Any:
-    """The ``toppra`` module, imported (once) without importing matplotlib."""
+    """The ``toppra`` module, imported (once) without matplotlib and scipy.interpolate."""
     module = sys.modules.get("toppra")
     if module is not None:
         return module
     with _LOCK:
-        if "toppra" in sys.modules or any(name in sys.modules for name in _STAND_INS):
-            return importlib.import_module("toppra")
-        package = _OnFirstUse("matplotlib")
-        package.__path__ = []  # a package: the import system accepts its submodule
-        pyplot = _OnFirstUse("matplotlib.pyplot")
-        package.pyplot = pyplot  # type: ignore[attr-defined]
-        stand_ins = {"matplotlib": package, "matplotlib.pyplot": pyplot}
+        if "toppra" in sys.modules:
+            return sys.modules["toppra"]
+        import scipy  # noqa: F401  # the real package, parent of the scipy.interpolate stand-in
+
+        stand_ins = _stand_ins()
         sys.modules.update(stand_ins)
         try:
             return importlib.import_module("toppra")

@@ -17,7 +17,7 @@ def test_compile_imports_no_plotting_cluster_or_rosbridge_library(tmp_path):
         f"    app(['compile', {str(task)!r}, '-o', {str(tmp_path / 'a.plan.json')!r}, '-q'])\n"
         "except SystemExit as e:\n"
         "    assert e.code in (0, None), e.code\n"
-        "heavy = ('matplotlib', 'plotly', 'dask', 'distributed', 'roslibpy', 'ompl')\n"
+        "heavy = ('matplotlib', 'plotly', 'dask', 'distributed', 'roslibpy', 'ompl', 'scipy.interpolate')\n"
         "loaded = [m for m in heavy if m in sys.modules]\n"
         "assert not loaded, loaded\n"
         "assert 'toppra' in sys.modules  # it did retime\n"

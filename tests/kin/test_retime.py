@@ -1,4 +1,4 @@
-"""Retiming: the lean TOPP-RA driver computes toppra's numbers; densify; toppra without matplotlib."""
+"""Retiming: the lean TOPP-RA driver computes toppra's numbers; densify; toppra's lean import."""
 
 from __future__ import annotations
 
@@ -60,17 +60,21 @@ def test_densify_inserts_the_points_an_edge_by_edge_loop_inserts(seed, points, s
     assert np.array_equal(densify(path, step), np.array(expected))
 
 
-def test_toppra_is_imported_without_matplotlib_and_its_plotting_still_works():
+def test_toppra_is_imported_without_matplotlib_or_scipy_interpolate_and_still_works():
     code = (
         "import sys\n"
+        "import numpy as np\n"
         "from paci_cli.kin.toppra_import import import_toppra\n"
         "toppra = import_toppra()\n"
-        "assert 'matplotlib' not in sys.modules and 'matplotlib.pyplot' not in sys.modules\n"
-        "import toppra.algorithm.algorithm as algorithm\n"
+        "unused = ('matplotlib', 'matplotlib.pyplot', 'scipy.interpolate')\n"
+        "assert not [m for m in unused if m in sys.modules], sys.modules.keys()\n"
+        "spline = toppra.SplineInterpolator([0.0, 1.0, 2.0], np.eye(3))  # scipy, on first use\n"
+        "assert type(spline.cspl).__module__.startswith('scipy.interpolate')\n"
         "import matplotlib\n"
         "matplotlib.use('Agg')\n"
         "import matplotlib.pyplot as plt\n"
-        "assert algorithm.plt.figure is plt.figure  # toppra's stand-in reaches the real one\n"
+        "import toppra.algorithm.algorithm as algorithm\n"
+        "assert type(algorithm.plt.figure()) is type(plt.figure())  # toppra's plotting works\n"
         "assert sys.modules['matplotlib.pyplot'] is plt and plt.__file__\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
