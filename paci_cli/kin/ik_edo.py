@@ -133,6 +133,8 @@ class EdoIk:
         self.tool_in_flange = flange.actInv(robot.tool_pose(zero))
         self.flange_in_tool = self.tool_in_flange.inverse()
         self.data = robot.model.createData()
+        self._lowest = robot.lower - 1e-9  # the bounds of robot.within_limits
+        self._highest = robot.upper + 1e-9
 
     def _reaches(self, q: FloatArray, target: Any, tolerance: float) -> bool:
         import pinocchio as pin
@@ -183,7 +185,8 @@ class EdoIk:
         q = solution.q
         if not float(np.linalg.norm(q - q_ref)) < 0.5 * solution.separation:
             return None
-        if not self.robot.within_limits(q) or not self._reaches(q, target, tolerance):
+        within = bool(((q >= self._lowest) & (q <= self._highest)).all())  # within_limits(q)
+        if not within or not self._reaches(q, target, tolerance):
             return None
         return q
 

@@ -122,16 +122,17 @@ class _ConstAccelProfile:
         return float(self.t[-1])
 
     def evaluate(
-        self, spline: object, times: FloatArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        self, spline: CubicPath, times: FloatArray, positions: bool = True
+    ) -> tuple[FloatArray | None, FloatArray, FloatArray]:
+        """q, qd, qdd at ``times`` [s] (q is None without ``positions``: a limit check)."""
         i = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.u) - 1)
         tau = times - self.t[i]
         s = np.minimum(self.s[i] + self.sd[i] * tau + 0.5 * self.u[i] * tau * tau, self.s[-1])
         v = np.maximum(self.sd[i] + self.u[i] * tau, 0.0)
         u = self.u[i]
-        q: FloatArray = np.asarray(spline(s), dtype=np.float64)  # type: ignore[operator]
-        q_s: FloatArray = np.asarray(spline(s, 1), dtype=np.float64)  # type: ignore[operator]
-        q_ss: FloatArray = np.asarray(spline(s, 2), dtype=np.float64)  # type: ignore[operator]
+        q = spline(s) if positions else None
+        q_s = spline(s, 1)
+        q_ss = spline(s, 2)
         return q, q_s * v[:, None], q_ss * (v * v)[:, None] + q_s * u[:, None]
 
 
@@ -248,7 +249,7 @@ def retime_path(
     # can push the acceleration a few percent over. Measure densely and slow the whole profile
     # down uniformly by k: velocities scale by 1/k, accelerations by 1/k^2.
     dense = np.linspace(0.0, raw_duration, max(2, int(raw_duration * options.check_rate)))
-    _, qd_dense, qdd_dense = profile.evaluate(spline, dense)
+    _, qd_dense, qdd_dense = profile.evaluate(spline, dense, positions=False)
     ratio_v = float(np.max(np.abs(qd_dense) / velocity_limits))
     ratio_a = float(np.max(np.abs(qdd_dense) / acceleration_limits))
     k = max(1.0, ratio_v, math.sqrt(ratio_a)) * (1.0 + options.margin)
@@ -256,6 +257,7 @@ def retime_path(
     n = math.ceil(duration / options.step - 1e-9) + 1
     t: FloatArray = np.arange(n, dtype=np.float64) * options.step
     q, qd, qdd = profile.evaluate(spline, np.minimum(t, duration) / k)
+    assert q is not None
     qd /= k
     qdd /= k * k
     after = t >= duration

@@ -1,7 +1,8 @@
 """toppra, imported without the matplotlib and scipy.interpolate it loads and paci does not use.
 
 ``import toppra`` imports ``matplotlib.pyplot`` (about 0.3 s of CPU) for plotting methods, and
-``scipy.interpolate`` (about 0.25 s beyond ``scipy.linalg``) for its interpolators; paci retimes
+``scipy.interpolate`` (about 0.25 s beyond ``scipy.linalg``) for its interpolators (and
+``scipy.sparse`` for a solver paci does not use); paci retimes
 along its own spline (:mod:`paci_cli.kin.spline`) and never plots with toppra, and together they
 were half of a cold ``paci compile``. :func:`import_toppra` imports toppra while those modules
 are stand-ins, then takes the stand-ins out of ``sys.modules``: what toppra took from them loads
@@ -56,7 +57,7 @@ class _StandIn(types.ModuleType):
 
 
 def _stand_ins() -> dict[str, types.ModuleType]:
-    """Stand-ins for matplotlib, matplotlib.pyplot and scipy.interpolate not imported yet."""
+    """Stand-ins for the modules toppra imports and paci does not use, not imported yet."""
     out: dict[str, types.ModuleType] = {}
     if "matplotlib" not in sys.modules:
         package = _StandIn("matplotlib")
@@ -64,8 +65,9 @@ def _stand_ins() -> dict[str, types.ModuleType]:
         pyplot = _StandIn("matplotlib.pyplot")
         package.pyplot = pyplot  # type: ignore[attr-defined]
         out.update({"matplotlib": package, "matplotlib.pyplot": pyplot})
-    if "scipy.interpolate" not in sys.modules:
-        out["scipy.interpolate"] = _StandIn("scipy.interpolate")
+    for name in ("scipy.interpolate", "scipy.sparse"):  # scipy.sparse: for toppra's ECOS wrapper
+        if name not in sys.modules:
+            out[name] = _StandIn(name)
     return out
 
 
