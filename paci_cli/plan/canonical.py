@@ -23,7 +23,6 @@ _SENTINEL = "\x00paci-trajectory-{}\x00"
 _DELIMITERS = ",]}"
 _STARTS = ("-", ",", "[", ":")
 """What stands before a number in orjson's text of a number array."""
-_DIGITS = re.compile(r"\d+")
 _SHORT_EXPONENT = re.compile(r"e-(\d)(?=[,\]}])")
 
 
@@ -41,14 +40,11 @@ def _python_float_text(text: str) -> str | None:
             if before[-1:] not in _STARTS:  # inside a longer number (10.00001)
                 out += ["0.0000", piece]
                 continue
-            digits = _DIGITS.match(piece)
-            if digits is None or piece[0] == "0":
+            rest = piece.lstrip("0123456789")
+            end = len(piece) - len(rest)
+            if end == 0 or piece[0] == "0" or (rest and rest[0] not in _DELIMITERS):
                 return None
-            end = digits.end()
-            if end < len(piece) and piece[end] not in _DELIMITERS:
-                return None
-            mantissa = piece[0] + ("." + piece[1:end] if end > 1 else "")
-            out += [mantissa, "e-05", piece[end:]]
+            out += [piece[0], "." + piece[1:end] if end > 1 else "", "e-05", rest]
         text = "".join(out)
     if "e-" in text:  # orjson's 1e-9 is repr's 1e-09
         text = _SHORT_EXPONENT.sub(r"e-0\1", text)
