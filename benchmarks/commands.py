@@ -23,11 +23,12 @@ from benchmarks.measure import (
 
 
 def cli_figures(repeats: int) -> dict[str, Any]:
-    """``paci --help`` and a cold ``paci compile`` of customization A, interleaved."""
+    """``paci --help``, ``paci validate`` and a cold ``paci compile`` of A, interleaved."""
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)
         cases = {
             "help": lambda s: command([paci(), "--help"], s),
+            "validate": lambda s: command([paci(), "validate", str(TASK_A)], s),
             "compile": lambda s: command(
                 [paci(), "compile", str(TASK_A), "-o", str(tmp / "a.plan.json"), "--quiet"], s
             ),
@@ -37,17 +38,26 @@ def cli_figures(repeats: int) -> dict[str, Any]:
         "help": figure(
             "`paci --help`: a whole process, start-up to exit",
             "s",
-            runs["help"].summary()["wall"]["median"],
-            "wall median",
+            runs["help"].summary()["cpu"]["median"],
+            "cpu median",
             Goal("<=", 0.12),
             **runs["help"].summary(),
+        ),
+        "validate_a": figure(
+            "`paci validate examples/customization_a.yaml`: a whole process (schema, "
+            "references, IK of every location)",
+            "s",
+            runs["validate"].summary()["cpu"]["median"],
+            "cpu median",
+            Goal("<=", 1.0),
+            **runs["validate"].summary(),
         ),
         "cold_compile_a": figure(
             "`paci compile examples/customization_a.yaml -o PLAN --quiet`: a whole process "
             "(start-up, imports, load, compile, write)",
             "s",
-            runs["compile"].summary()["wall"]["median"],
-            "wall median",
+            runs["compile"].summary()["cpu"]["median"],
+            "cpu median",
             Goal("<=", 0.8),
             **runs["compile"].summary(),
         ),
@@ -72,8 +82,8 @@ def run_case3_command(repeats: int) -> dict[str, Any]:
         "`paci run A.plan.json --human examples/traces/case3.csv --out DIR --confirm-after 2 "
         "--quiet`: a whole process, run directory written",
         "s",
-        runs["run"].summary()["wall"]["median"],
-        "wall median",
+        runs["run"].summary()["cpu"]["median"],
+        "cpu median",
         None,
         **runs["run"].summary(),
     )

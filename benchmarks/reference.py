@@ -75,6 +75,28 @@ PAPER_OBSTRUCTION = {"at": 0.5, "start": 1.0, "duration": 15.0, "speed": 0.2, "d
 """The approaching forearm of ``make sweep-paper``."""
 
 
+def bench_separation() -> dict[str, object]:
+    """The loop's separation query: robot vs every sensed part of case 3 at 10 s, per call."""
+    import tempfile
+
+    from paci_cli.api import compile_task, robot_for_plan
+    from paci_cli.human.sensor import EmulatedSensor
+    from paci_cli.human.trace import load_trace
+    from paci_cli.kin.collision import DistanceQuery
+
+    with tempfile.TemporaryDirectory() as folder:
+        plan = compile_task(EXAMPLE, Path(folder) / "a.plan.json")
+    robot = robot_for_plan(plan, "plan")
+    reading = EmulatedSensor(load_trace(ROOT / "examples" / "traces" / "case3.csv")).read(10.0)
+    query = DistanceQuery(robot, 0.026)
+    query.set_capsules(reading.capsules)
+    home = np.array(plan.robot.home)
+    return {
+        "separation_query_us": _per_call_us(lambda: query.distance(home), 5000),
+        "separation_query_parts": len(reading.names),
+    }
+
+
 def _rows_idle_vs_loaded(plan: Path, tmp: Path, grid: tuple[str, ...], repeats: int) -> dict:
     """The same sweep idle and beside two CPU-burning processes: do the rows differ?"""
     import subprocess

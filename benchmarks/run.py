@@ -82,7 +82,10 @@ def _groups() -> dict[str, Group]:
             "sweep", "in_process", lambda n, q: reference.bench_sweep(q), (1, 1), quick=False
         ),
         "kinematics": Group(
-            "foundation", "kinematics", lambda n, q: reference.bench_kinematics(), (1, 1)
+            "foundation",
+            "kinematics",
+            lambda n, q: {**reference.bench_kinematics(), **reference.bench_separation()},
+            (1, 1),
         ),
         "limits": Group(
             "run", "limits", lambda n, q: reference.bench_limits(4 if q else 24), (1, 1)
@@ -116,6 +119,7 @@ def _summary(results: dict[str, Any]) -> list[dict[str, Any]]:
             "met": f.get("met"),
             "basis": f.get("basis"),
             "failures": f.get("failures", 0),
+            "wall_median": (f.get("wall") or {}).get("median"),
         }
         for name, f in _figures(results)
         if name != "summary"
@@ -128,15 +132,25 @@ def print_table(rows: list[dict[str, Any]]) -> None:
     from rich.table import Table
 
     table = Table(title="paci benchmarks (docs/benchmarks.md)")
-    for column in ("figure", "value", "goal", "met", "basis", "failed"):
-        table.add_column(column, justify="right" if column in ("value", "failed") else "left")
+    for column in ("figure", "value", "goal", "met", "basis", "wall median", "failed"):
+        right = column in ("value", "wall median", "failed")
+        table.add_column(column, justify="right" if right else "left")
     for row in rows:
         value = row["value"]
         shown = "—" if value is None else f"{value:.4g} {row['unit']}"
         met = {True: "[green]yes[/]", False: "[red]no[/]", None: "—"}[row["met"]]
         goal = "—" if row["goal"] is None else f"{row['goal']} {row['unit']}"
+        wall = row["wall_median"]
+        timed_in = row["unit"] in ("s", "ms")  # the wall statistics are in the figure's unit
+        wall_shown = f"{wall:.4g} {row['unit']}" if wall is not None and timed_in else ""
         table.add_row(
-            row["figure"], shown, goal, met, row["basis"] or "", str(row["failures"] or 0)
+            row["figure"],
+            shown,
+            goal,
+            met,
+            row["basis"] or "",
+            wall_shown,
+            str(row["failures"] or 0),
         )
     Console(width=None if sys.stdout.isatty() else 160).print(table)
 

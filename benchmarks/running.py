@@ -42,7 +42,10 @@ def case3_figures(repeats: int) -> dict[str, Any]:
             if result is not None:
                 results.append(result)
 
-        runs = interleaved({"case3": once}, repeats)
+        def without_directory(samples: Samples) -> None:
+            timed(lambda: run_plan_files(plan, CASE3, None, RunOptions(confirm_after=2.0)), samples)
+
+        runs = interleaved({"case3": once, "no_directory": without_directory}, repeats)
     simulated = results[-1].summary.total_time if results else None
     times = runs["case3"]
     over_cpu = [simulated / t for t in times.cpu if t > 0] if simulated else []
@@ -67,6 +70,17 @@ def case3_figures(repeats: int) -> dict[str, Any]:
             simulated_s=simulated,
             status=results[-1].status if results else None,
             **times.summary(),
+        ),
+        "case3_simulated_over_time_without_run_directory": figure(
+            "the same without a run directory (`api.run_plan_files(..., None)`: nothing "
+            "recorded), interleaved with it: what recording costs",
+            "×",
+            float(np.median([simulated / t for t in runs["no_directory"].cpu if t > 0]))
+            if simulated and runs["no_directory"].cpu
+            else None,
+            "median over cpu time",
+            None,
+            **runs["no_directory"].summary(),
         ),
         "cycle_outside_replans": figure(
             "wall time of one 100 Hz control cycle of case 3 with recording on, cycles that "

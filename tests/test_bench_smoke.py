@@ -97,13 +97,15 @@ def test_quick_run_writes_every_figure_with_its_goal(tmp_path):
     assert case3["repeats"] == 2 and case3["cpu"]["count"] == 2
     cycles = results["run"]["cycle_outside_replans"]
     assert cycles["runs"] == 2 and cycles["cycles"] > 0
-    names = [row["figure"] for row in results["summary"]]
-    assert names == [
-        "compile.per_segment",
-        "run.case3_simulated_over_time",
-        "run.cycle_outside_replans",
-    ]
-    assert all(row["goal"] is not None for row in results["summary"])
+    goals = {row["figure"]: row["goal"] for row in results["summary"]}
+    assert goals == {
+        "compile.per_segment": "<= 2.5",
+        "run.case3_simulated_over_time": ">= 1000",
+        "run.case3_simulated_over_time_without_run_directory": None,
+        "run.cycle_outside_replans": "<= 40",
+    }
+    bare = results["run"]["case3_simulated_over_time_without_run_directory"]
+    assert bare["repeats"] == 2 and bare["failures"] == 0
 
 
 @pytest.mark.slow
