@@ -15,6 +15,7 @@ from paci_cli.spec.load import LoadedTask, load_task
 
 if TYPE_CHECKING:
     from paci_cli.human.sensor import SensorOptions
+    from paci_cli.human.sources.summary import SourceSummary
     from paci_cli.human.synth import Obstruction
     from paci_cli.kin.robot import RobotModel
     from paci_cli.kinds import KindInfo
@@ -26,6 +27,8 @@ if TYPE_CHECKING:
     from paci_cli.spec.validation import Resolution
     from paci_cli.sweep.executors import Executor
     from paci_cli.sweep.study import SweepOptions, SweepResult
+    from paci_cli.tune.analysis import Findings
+    from paci_cli.tune.study import TuneOptions, TuneResult
 
 
 @dataclass
@@ -136,7 +139,7 @@ def compile_task(
     loaded = load_task(path, display if display is not None else str(path))
     plan = compile_loaded(loaded, CompileOptions(seed=seed, step=step), progress)
     if out is not None:
-        write_plan(plan, out)
+        return write_plan(plan, out)  # sealed by the one serialisation it writes
     return seal(plan)
 
 
@@ -156,27 +159,30 @@ def robot_for_plan(plan: Plan, display: str) -> RobotModel:
 
 def run_plan_files(
     plan_path: Path,
-    trace_path: Path | None,
+    trace_path: str | Path | None,
     out: Path | None,
     options: RunOptions | None = None,
     sensor_options: SensorOptions | None = None,
     on_cycle: Callable[[float, SegmentRun, float], None] | None = None,
     backend: str = "sim",
     backend_options: dict[str, str] | None = None,
+    human_map: Path | None = None,
 ) -> RunResult:
-    """Run a plan file against a trace file; write the run directory ``out`` when given.
+    """Run a plan file against a human source; write the run directory ``out`` when given.
 
-    Without a trace (``trace_path`` ``None``) the cell is empty: no person is sensed.
+    Without a source (``trace_path`` ``None``) the cell is empty: no person is sensed.
 
     Args:
         plan_path: the plan file.
-        trace_path: the human trace file, or ``None`` for an empty cell.
+        trace_path: the ``--human`` source (a trace file, a bag, ``rosbridge://…``;
+            docs/sensing.md), or ``None`` for an empty cell.
         out: the run directory to write, or ``None``.
         options: the loop's tunables (:class:`paci_cli.run.loop.RunOptions`).
         sensor_options: the emulated sensor's settings.
         on_cycle: called after every cycle (live views).
         backend: the robot backend's kind (``paci kinds`` lists them).
         backend_options: its options (``--host``, ``--port``, ``--backend-option``).
+        human_map: the sensing map of a tracker source (``--map``), or ``None``.
 
     Returns:
         The :class:`paci_cli.run.loop.RunResult`.
@@ -187,38 +193,42 @@ def run_plan_files(
             is written).
     """
     from paci_cli.backends import connect_backend
-    from paci_cli.human.sensor import EmulatedSensor, SensorOptions
-    from paci_cli.human.trace import load_trace
+    from paci_cli.human.sensor import SensorOptions
+    from paci_cli.human.sources.inputs import human_input
     from paci_cli.run.loop import run_plan
     from paci_cli.run.recorder import RunRecorder
 
     plan = read_plan(plan_path, str(plan_path))
     robot = robot_for_plan(plan, str(plan_path))
-    if trace_path is None:
-        from paci_cli.human.trace import HumanTrace
-
-        trace = HumanTrace(parts={}, events=[], duration=0.0, source="")
-    else:
-        trace = load_trace(trace_path, str(trace_path))
-    robot_backend = connect_backend(backend, backend_options or {}, plan, out)
+    human = human_input(trace_path, human_map, sensor_options or SensorOptions())
+    try:
+        robot_backend = connect_backend(backend, backend_options or {}, plan, out)
+    except BaseException:
+        human.close()
+        raise
     try:
         recorder = RunRecorder(out, robot.joint_names) if out is not None else None
     except BaseException:
         robot_backend.close()
+        human.close()
         raise
     try:
-        return run_plan(
+        result = run_plan(
             plan,
             robot,
-            EmulatedSensor(trace, sensor_options or SensorOptions()),
-            trace.estops(),
-            trace.confirms(),
+            human.sensor,
+            human.estops,
+            human.confirms,
             robot_backend,
             options,
             recorder,
             on_cycle,
         )
+        if out is not None:
+            human.record(out)  # a live source: what was received (docs/sensing.md)
+        return result
     finally:
+        human.close()
         if recorder is not None:
             recorder.discard()  # a run that failed leaves no staging folder behind
 
@@ -282,9 +292,15 @@ def run_sweep(
 
 
 def make_report(
-    runs: list[Path], out: Path, segment: str | None = None, plan_path: Path | None = None
+    runs: list[Path],
+    out: Path,
+    segment: str | None = None,
+    plan_path: Path | None = None,
+    pages: list[Path] | None = None,
 ) -> list[Path]:
     """Plots of runs (Fig. 8, Fig. 9, separation), 3D replays (with the plan) and index.html.
+
+    ``pages``: other pages of ``out`` the index links to (see :func:`tune_report`).
 
     Returns:
         The files written.
@@ -295,7 +311,7 @@ def make_report(
     if plan_path is not None:
         plan = read_plan(plan_path, str(plan_path))
         robot = robot_for_plan(plan, str(plan_path))
-    return build_report(runs, out, segment, plan, robot)
+    return build_report(runs, out, segment, plan, robot, pages)
 
 
 def send_to_edo(
@@ -404,3 +420,61 @@ def check_hov(
     robot = robot_for_plan(plan, str(plan_path))
     loaded = [load_trace(t, str(t)) for t in traces]
     return check_candidates(plan, robot, segment, loaded, confirm_after, seed, str(plan_path))
+
+
+def import_trace(source: str, map_path: Path | None, out: Path) -> SourceSummary:
+    """Convert a recording (a bag, through its sensing map) into a CSV trace; summarise it.
+
+    See :mod:`paci_cli.human.sources` and docs/sensing.md.
+    """
+    from paci_cli.human.sources.files import import_source
+
+    return import_source(source, map_path, out)
+
+
+def show_trace(source: str, map_path: Path | None = None) -> SourceSummary:
+    """Summarise a human source (a trace, a bag, a live topic): people, parts, rate, gaps."""
+    from paci_cli.human.sources.files import read_source
+
+    return read_source(source, map_path)
+
+
+def run_tune(
+    plan_path: Path,
+    options: TuneOptions,
+    executor: Executor | None = None,
+    on_trial: Callable[[int, str, int, int], None] | None = None,
+) -> TuneResult:
+    """Run or continue a tuning study (see :func:`paci_cli.tune.study.run_tune`)."""
+    from paci_cli.tune.study import run_tune as _run_tune
+
+    return _run_tune(plan_path, options, executor, on_trial)
+
+
+def tune_findings(storage: str, name: str = "tune") -> Findings:
+    """A tuning study's trials, Pareto front and best trade-offs."""
+    from paci_cli.tune.analysis import findings
+    from paci_cli.tune.storage import load_study
+
+    return findings(load_study(storage, name))
+
+
+def apply_tune_trial(
+    storage: str, name: str, trial: int, task: Path, out: Path, task_name: str | None = None
+) -> Path:
+    """Write a task extending ``task`` with trial ``trial``'s parameters (validated)."""
+    from paci_cli.tune.apply import derived_task
+    from paci_cli.tune.storage import load_study
+
+    return derived_task(load_study(storage, name), trial, task, out, task_name)
+
+
+def tune_report(storage: str, name: str, out: Path) -> Path:
+    """Write a study's report page (Pareto front, history, importances) into folder ``out``."""
+    from paci_cli.report.tune import tune_html
+    from paci_cli.tune.analysis import findings
+    from paci_cli.tune.storage import load_study, quiet
+
+    study = load_study(storage, name)
+    with quiet():
+        return tune_html(study, findings(study).objectives, out / f"tune_{name}.html")

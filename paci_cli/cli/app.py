@@ -19,6 +19,7 @@ from paci_cli.cli import (
     send_edo,
     sweep,
     trace,
+    tune,
     validate,
 )
 from paci_cli.cli.helpstyle import PaciGroup
@@ -50,7 +51,7 @@ def _root(
 
 app.command()(validate.validate)
 app.command()(compile.compile)
-app.command()(trace.trace)
+app.add_typer(trace.app, name="trace")
 app.command()(run.run)
 app.command()(compare.compare)
 app.command()(sweep.sweep)
@@ -63,6 +64,7 @@ app.add_typer(plan.app, name="plan")
 app.add_typer(hov.app, name="hov")
 app.command()(schema.schema)
 app.command()(kinds.kinds)
+app.add_typer(tune.app, name="tune")
 
 
 def main() -> None:

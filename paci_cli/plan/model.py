@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, SerializerFunctionWrapHandler, model_serializer
 
 from paci_cli.formats.distances import SafetyDistances
 
@@ -107,6 +107,21 @@ class BehaviorRef(_Model):
     alert_distance: float
     replan_budget: int = 2_000
     """Validity checks one online planning attempt may spend [-]."""
+    predictor: str = "none"
+    """Predictor of the human's motion the distances are measured on (``none``: as sensed)."""
+    horizon: float = 0.0
+    """How far ahead the predicted separation looks [s] (0: no prediction)."""
+
+    @model_serializer(mode="wrap")
+    def _without_unused_prediction(self, handler: SerializerFunctionWrapHandler) -> Any:
+        """Leave the prediction fields out while unused: plans without one keep their bytes."""
+        data = handler(self)
+        if isinstance(data, dict):
+            if data.get("predictor") == "none":
+                data.pop("predictor")
+            if data.get("horizon") == 0.0:
+                data.pop("horizon")
+        return data
 
     @property
     def distances(self) -> SafetyDistances:
@@ -174,6 +189,16 @@ class CandidateRef(_Model):
     chosen: bool = False
     trajectory: TrajectoryRef | None = None
     """The candidate's trajectory (for ``paci hov check``)."""
+    distinct: bool = True
+    """False: the same path as an earlier candidate (``reason`` names it)."""
+    stops: float = 0.0
+    """Predicted time at rest, held by the operator [s] (mean over the building traces)."""
+    detours: float = 0.0
+    """Predicted time lost to detours, stopping and restarting [s]."""
+    detour_probability: float = 0.0
+    """Predicted fraction of executions that go around the operator."""
+    swept_probability: float = 0.0
+    """Probability that the operator occupies the cells the path sweeps during the segment."""
 
 
 class SegmentRef(_Model):

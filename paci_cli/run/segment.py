@@ -117,6 +117,8 @@ class SegmentRun:
         self.plans = 0
         self.is_wait = segment.tool is not None and segment.tool.action == "wait"
         self.confirmed = False
+        self.sensed = math.inf
+        """The sensed separation of the current cycle [m] (decisions may use a predicted one)."""
         initial = self._evaluate(math.inf, 0.0)
         self.active_name = min(initial, key=lambda k: initial[k])
         self.active_since = start_time
@@ -151,7 +153,9 @@ class SegmentRun:
         run = self.run
         problem = self.problem()
         start = problem.start
-        inflation = effective_inflation(self.distances.inflation, distance)
+        # the detour keeps its clearance from the human as sensed (a predicted separation is
+        # smaller: shrinking the inflation to it would let each detour come closer)
+        inflation = effective_inflation(self.distances.inflation, max(distance, self.sensed))
         self.plans += 1
         seed = run.plan_seed(self.segment.index, self.plans)
         kind = "reconnect" if reconnect else "replan"
@@ -305,12 +309,21 @@ class SegmentRun:
             return self.confirmed
         return self.follower.done
 
-    def step(self, t: float, dt: float, distance: float) -> Command:
-        """One control cycle: costs, switching, the active controller, the motion."""
+    def step(self, t: float, dt: float, distance: float, predicted: float | None = None) -> Command:
+        """One control cycle: costs, switching, the active controller, the motion.
+
+        ``distance`` is the sensed separation [m]; ``predicted``, when given, the minimum
+        separation over the segment's prediction horizon [m], which the costs and the
+        controllers then decide on (docs/prediction.md).
+        """
         self.stats.min_separation = min(self.stats.min_separation, distance)
+        sensed, distance = distance, (distance if predicted is None else predicted)
+        self.sensed = sensed
         self._evaluate(distance, self.stats.delay)
         self._switch(t)
         controller = self.controllers[self.active_name]
+        if controller.committed:  # a detour is checked against the human it was planned around
+            distance = sensed
         situation = Situation(t, distance, self.stats.delay, self.follower.stopped)
         target = controller.update(situation)
         command = self.follower.step(dt, target)
@@ -321,8 +334,14 @@ class SegmentRun:
             if not self.obstacle_stopped:
                 self.obstacle_stopped = True
                 self.stats.stops += 1
-                shown = None if math.isinf(distance) else round(distance, 4)
-                self.emit("stop", t, controller=self.active_name, distance=shown)
+                shown = None if math.isinf(sensed) else round(sensed, 4)
+                if predicted is None:
+                    self.emit("stop", t, controller=self.active_name, distance=shown)
+                else:
+                    ahead = None if math.isinf(predicted) else round(predicted, 4)
+                    self.emit(
+                        "stop", t, controller=self.active_name, distance=shown, predicted=ahead
+                    )
         elif self.obstacle_stopped and not at_rest:
             self.obstacle_stopped = False
             self.emit("resume", t, controller=self.active_name)
