@@ -146,6 +146,7 @@ def sweep_paper_campaign(repeats: int, quick: bool = False) -> dict[str, Any]:
     """
     recipe = sweep_paper_commands()
     last: dict[str, list[str]] = {}
+    steps: dict[str, list[list[float]]] = {"pool": [], "dask": []}
     header = ""
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)
@@ -164,6 +165,7 @@ def sweep_paper_campaign(repeats: int, quick: bool = False) -> dict[str, Any]:
                         return
                 samples.wall.append(sum(parts.wall))
                 samples.cpu.append(sum(parts.cpu))
+                steps[name].append(parts.wall)
                 last[name] = _rows(out)
                 results = sorted(out.glob("*/results.csv"))
                 if results:
@@ -192,6 +194,7 @@ def sweep_paper_campaign(repeats: int, quick: bool = False) -> dict[str, Any]:
             "wall median",
             None if quick else Goal("<=", 8.0),
             commands=commands_text,
+            commands_wall_s=steps["pool"],
             executions=executions,
             executions_per_s=rate["pool"],
             statuses=_statuses(last.get("pool", []), header) if header else {},
@@ -204,6 +207,7 @@ def sweep_paper_campaign(repeats: int, quick: bool = False) -> dict[str, Any]:
             dask["wall"]["median"],
             "wall median",
             None if quick else Goal("<=", 8.0),
+            commands_wall_s=steps["dask"],
             executions=len(last.get("dask", [])),
             executions_per_s=rate["dask"],
             **dask,
