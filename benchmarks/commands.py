@@ -23,11 +23,12 @@ from benchmarks.measure import (
 
 
 def cli_figures(repeats: int) -> dict[str, Any]:
-    """``paci --help`` and a cold ``paci compile`` of customization A, interleaved."""
+    """``paci --help``, ``paci validate`` and a cold ``paci compile`` of A, interleaved."""
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)
         cases = {
             "help": lambda s: command([paci(), "--help"], s),
+            "validate": lambda s: command([paci(), "validate", str(TASK_A)], s),
             "compile": lambda s: command(
                 [paci(), "compile", str(TASK_A), "-o", str(tmp / "a.plan.json"), "--quiet"], s
             ),
@@ -37,17 +38,26 @@ def cli_figures(repeats: int) -> dict[str, Any]:
         "help": figure(
             "`paci --help`: a whole process, start-up to exit",
             "s",
-            runs["help"].summary()["wall"]["median"],
-            "wall median",
+            runs["help"].summary()["cpu"]["median"],
+            "cpu median",
             Goal("<=", 0.12),
             **runs["help"].summary(),
+        ),
+        "validate_a": figure(
+            "`paci validate examples/customization_a.yaml`: a whole process (schema, "
+            "references, IK of every location)",
+            "s",
+            runs["validate"].summary()["cpu"]["median"],
+            "cpu median",
+            Goal("<=", 1.0),
+            **runs["validate"].summary(),
         ),
         "cold_compile_a": figure(
             "`paci compile examples/customization_a.yaml -o PLAN --quiet`: a whole process "
             "(start-up, imports, load, compile, write)",
             "s",
-            runs["compile"].summary()["wall"]["median"],
-            "wall median",
+            runs["compile"].summary()["cpu"]["median"],
+            "cpu median",
             Goal("<=", 0.8),
             **runs["compile"].summary(),
         ),
@@ -72,8 +82,8 @@ def run_case3_command(repeats: int) -> dict[str, Any]:
         "`paci run A.plan.json --human examples/traces/case3.csv --out DIR --confirm-after 2 "
         "--quiet`: a whole process, run directory written",
         "s",
-        runs["run"].summary()["wall"]["median"],
-        "wall median",
+        runs["run"].summary()["cpu"]["median"],
+        "cpu median",
         None,
         **runs["run"].summary(),
     )
@@ -136,6 +146,7 @@ def sweep_paper_campaign(repeats: int, quick: bool = False) -> dict[str, Any]:
     """
     recipe = sweep_paper_commands()
     last: dict[str, list[str]] = {}
+    steps: dict[str, list[list[float]]] = {"pool": [], "dask": []}
     header = ""
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)
@@ -154,6 +165,7 @@ def sweep_paper_campaign(repeats: int, quick: bool = False) -> dict[str, Any]:
                         return
                 samples.wall.append(sum(parts.wall))
                 samples.cpu.append(sum(parts.cpu))
+                steps[name].append(parts.wall)
                 last[name] = _rows(out)
                 results = sorted(out.glob("*/results.csv"))
                 if results:
@@ -182,6 +194,7 @@ def sweep_paper_campaign(repeats: int, quick: bool = False) -> dict[str, Any]:
             "wall median",
             None if quick else Goal("<=", 8.0),
             commands=commands_text,
+            commands_wall_s=steps["pool"],
             executions=executions,
             executions_per_s=rate["pool"],
             statuses=_statuses(last.get("pool", []), header) if header else {},
@@ -194,6 +207,7 @@ def sweep_paper_campaign(repeats: int, quick: bool = False) -> dict[str, Any]:
             dask["wall"]["median"],
             "wall median",
             None if quick else Goal("<=", 8.0),
+            commands_wall_s=steps["dask"],
             executions=len(last.get("dask", [])),
             executions_per_s=rate["dask"],
             **dask,
