@@ -116,7 +116,10 @@ class PlanningGuardExceeded(Exception):
 def warm_up() -> None:
     """Import the planning libraries now, so that the first replan's latency is its own."""
     import ompl.geometric  # noqa: F401
-    import toppra  # noqa: F401
+
+    from paci_cli.kin.toppra_import import import_toppra
+
+    import_toppra()
 
 
 def effective_inflation(inflation: float, clearance: float) -> float:
