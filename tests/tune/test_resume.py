@@ -1,8 +1,9 @@
-"""A study killed mid-trial (SIGKILL) continues when the same command runs again."""
+"""A study killed (SIGKILL) or interrupted (Ctrl-C) mid-trial continues when run again."""
 
 from __future__ import annotations
 
 import os
+import signal
 import sqlite3
 import subprocess
 import sys
@@ -59,17 +60,27 @@ def _states(db) -> list[str]:
         return []
 
 
-@pytest.mark.slow
-def test_a_study_killed_mid_trial_continues_with_no_trial_lost_or_duplicated(plan_file, tmp_path):
-    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    reference = tmp_path / "whole.db"
-    subprocess.run(_command(plan_file, reference), check=True, env=env, capture_output=True)
-    whole = trials_of(load_study(str(reference), "tune"))
-    assert [state for _, state, _, _ in whole] == ["COMPLETE"] * 6
+ENV = {**os.environ, "PYTHONUNBUFFERED": "1"}
 
-    db = tmp_path / "killed.db"
+
+@pytest.fixture(scope="module")
+def whole(plan_file, tmp_path_factory):
+    """The study run in one go."""
+    reference = tmp_path_factory.mktemp("whole") / "whole.db"
+    subprocess.run(_command(plan_file, reference), check=True, env=ENV, capture_output=True)
+    trials = trials_of(load_study(str(reference), "tune"))
+    assert [state for _, state, _, _ in trials] == ["COMPLETE"] * 6
+    return trials
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("sig", "code"), [(signal.SIGKILL, -9), (signal.SIGINT, 130)])
+def test_a_study_stopped_mid_trial_continues_with_no_trial_lost_or_duplicated(
+    plan_file, whole, sig, code, tmp_path
+):
+    db = tmp_path / "stopped.db"
     process = subprocess.Popen(
-        _command(plan_file, db), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+        _command(plan_file, db), env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
     )
     deadline = time.monotonic() + 300  # a hang guard, not a timing expectation
     states: list[str] = []
@@ -79,13 +90,13 @@ def test_a_study_killed_mid_trial_continues_with_no_trial_lost_or_duplicated(pla
         if states.count("COMPLETE") == 3 and states.count("RUNNING") == 1:
             break
         time.sleep(0.02)  # polling the database, not synchronising by time
-    assert process.poll() is None, "the study ended before it could be killed"
-    process.kill()  # SIGKILL: nothing runs any handler
-    process.wait(timeout=60)
-    killed = _states(db)
-    assert killed.count("RUNNING") >= 1 and killed.count("COMPLETE") >= 3
+    assert process.poll() is None, "the study ended before it could be stopped"
+    process.send_signal(sig)  # SIGKILL: nothing runs any handler; SIGINT: Ctrl-C
+    assert process.wait(timeout=120) == code
+    stopped = _states(db)
+    assert stopped.count("RUNNING") >= 1 and stopped.count("COMPLETE") >= 3
 
-    done = subprocess.run(_command(plan_file, db), env=env, capture_output=True, text=True)
+    done = subprocess.run(_command(plan_file, db), env=ENV, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert "interrupted re-run" in done.stdout
     assert trials_of(load_study(str(db), "tune")) == whole

@@ -146,3 +146,52 @@ def test_the_same_seed_gives_the_same_trials_on_a_pool_and_on_dask(plan_file, tm
     assert trials_of(pool) == trials_of(dask)
     rows = [[t.user_attrs["paci_rows"] for t in s.trials] for s in (pool, dask)]
     assert rows[0] == rows[1]
+
+
+def test_a_trials_rows_are_the_rows_paci_sweep_gives_at_its_point(plan_file, tmp_path):
+    """Execution k of a trial is the sweep's execution (point 0, repeat k) at its values."""
+    study = run_tune(
+        plan_file,
+        options(tmp_path / "t.db", space=("d=0.05,0.08", "R=0.1,0.15"), trials=1, batch=1),
+        InProcess(),
+    ).study
+    trial = study.trials[0]
+    d, r = trial.params["d"], trial.params["R"]
+    run_study(
+        plan_file,
+        tmp_path / "sweep",
+        SweepOptions(
+            segments=(SEGMENT,),
+            grid=(f"d={d!r}", f"R={r!r}"),
+            repeats=2,
+            seed=3,
+            obstruction=FOREARM,
+        ),
+        InProcess(),
+    )
+    with (tmp_path / "sweep" / "results.csv").open(encoding="utf-8") as handle:
+        swept = list(csv.DictReader(handle))
+    tuned = trial.user_attrs["paci_rows"]
+    assert len(swept) == len(tuned) == 2
+    for mine, theirs in zip(tuned, swept, strict=True):
+        assert {k: str(v) for k, v in mine.items() if k != "point" and v is not None} == {
+            k: v for k, v in theirs.items() if k != "point" and v != "nan"
+        }
+
+
+@pytest.mark.parametrize("sampler", ["nsga2", "random"])
+def test_every_sampler_gives_the_same_trials_for_the_same_seed(plan_file, tmp_path, sampler):
+    made = [
+        run_tune(
+            plan_file, options(tmp_path / f"{k}.db", sampler=sampler, population=2), InProcess()
+        ).study
+        for k in range(2)
+    ]
+    assert trials_of(made[0]) == trials_of(made[1])
+    assert len({tuple(p.items()) for _, _, p, _ in trials_of(made[0])}) == 4  # 4 samples
+
+
+def test_an_unknown_sampler_is_refused_before_a_study_is_made(plan_file, tmp_path):
+    with pytest.raises(UserError, match="--sampler 'cmaes': one of tpe, nsga2, random"):
+        run_tune(plan_file, options(tmp_path / "t.db", sampler="cmaes"))
+    assert not (tmp_path / "t.db").exists()
