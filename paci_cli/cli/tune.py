@@ -9,7 +9,7 @@ import typer
 from typer.core import TyperGroup
 
 from paci_cli.cli.boundary import boundary
-from paci_cli.cli.options import PlanningBudget, PlanningLatency
+from paci_cli.cli.options import Horizon, PlanningBudget, PlanningLatency, Predict
 from paci_cli.cli.options import planning_latency as parse_planning_latency
 
 if TYPE_CHECKING:
@@ -58,7 +58,7 @@ def run(
     segment: Annotated[list[str], typer.Option("--segment", help="Segment(s) to execute.")],
     space: Annotated[
         list[str],
-        typer.Option(help="NAME=LOW:HIGH[:log] or NAME=V1,V2 (d, R, t, CONTROLLER.TERM)."),
+        typer.Option(help="NAME=LOW:HIGH[:log] or NAME=V1,V2 (d, R, t, horizon, CONTROLLER.TERM)."),
     ],
     objective: Annotated[
         list[str] | None,
@@ -107,6 +107,8 @@ def run(
     ] = 2.0,
     planning_budget: PlanningBudget = None,
     planning_latency: PlanningLatency = "model",
+    predict: Predict = None,
+    horizon: Horizon = None,
     human_speed: Annotated[
         float, typer.Option(help="S_p: human approach speed [m/s].", min=0)
     ] = 1.6,
@@ -130,6 +132,7 @@ def run(
 
     from paci_cli.api import run_tune, tune_findings
     from paci_cli.cli.sweep import _obstruction
+    from paci_cli.human.prediction.separation import override_of
     from paci_cli.human.sensor import sensor_options
     from paci_cli.plan.io import check_plan_file_fresh
     from paci_cli.sweep.separation import SeparationParameters
@@ -158,6 +161,7 @@ def run(
         separation=SeparationParameters(human_speed=human_speed, intrusion=intrusion),
         planning_budget=planning_budget,
         planning_latency=parse_planning_latency(planning_latency),
+        prediction=override_of(predict, horizon),
         reclaim=reclaim,
     )
     console = Console(stderr=True)

@@ -3,7 +3,8 @@
 The derived file extends the tuned task and names only the tuned segments, each with its
 whole behaviour block (``extends`` replaces a segment's ``behavior`` as a whole): the block
 as the task wrote it, with the trial's reaction distance t, inflation radius R (and any
-emergency or alert distance and cost coefficient the study searched). It is checked like
+emergency or alert distance, prediction horizon and cost coefficient the study searched, and
+the ``--predict``/``--horizon`` the study ran with). It is checked like
 ``paci validate`` (schema and semantic checks) before it replaces anything.
 """
 
@@ -101,6 +102,13 @@ def derived_task(
             block["emergency_distance"] = d.emergency
         if d.alert != base.alert:
             block["alert_distance"] = d.alert
+        prediction = config.get("prediction") or {}
+        if prediction.get("predictor") is not None:
+            block["predictor"] = prediction["predictor"]
+        if "horizon" in params:
+            block["horizon"] = params["horizon"]
+        elif prediction.get("horizon") is not None:
+            block["horizon"] = prediction["horizon"]
         for controller, terms in costs.items():
             if controller in behavior.controllers:
                 table = dict(block.get("costs", {}).get(controller, {}))

@@ -1,7 +1,8 @@
 """The search space of a tuning study: ``--space NAME=LOW:HIGH[:log]`` or ``NAME=V1,V2,...``.
 
 Names are those of ``paci sweep --grid`` (``d``, ``R``, ``t``, ``emergency_distance``,
-``alert_distance`` [m], ``costs.CONTROLLER.base|dist|delay``); ``CONTROLLER.TERM`` is short for
+``alert_distance`` [m], ``costs.CONTROLLER.base|dist|delay``, ``horizon`` [s], the prediction
+horizon: docs/prediction.md); ``CONTROLLER.TERM`` is short for
 ``costs.CONTROLLER.TERM``. A range is searched continuously (``log``: on a log scale), a list
 of values as a choice. Every corner of the space is checked as a grid point before anything
 runs (the distance rules are linear, so the corners bound the whole box). Diagnostics name the
@@ -17,7 +18,13 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from paci_cli.errors import Diagnostic, UserError
-from paci_cli.sweep.grid import COST_TERMS, DISTANCE_NAMES, distances_of
+from paci_cli.sweep.grid import (
+    COST_TERMS,
+    DISTANCE_NAMES,
+    MAX_HORIZON,
+    PREDICTION_NAMES,
+    distances_of,
+)
 
 if TYPE_CHECKING:
     from paci_cli.formats.distances import SafetyDistances
@@ -72,7 +79,7 @@ class Parameter:
 def known_names(controllers: set[str]) -> list[str]:
     """Every parameter name a space may search for segments using ``controllers``."""
     costs = [f"costs.{c}.{t}" for c in sorted(controllers) for t in COST_TERMS]
-    return [*DISTANCE_NAMES, *costs]
+    return [*DISTANCE_NAMES, *PREDICTION_NAMES, *costs]
 
 
 def parse_parameter(text: str, position: int, controllers: set[str]) -> Parameter:
@@ -104,7 +111,7 @@ def parse_parameter(text: str, position: int, controllers: set[str]) -> Paramete
         near += [n for n in names if n.endswith("." + stripped) and n not in near]
         hint = f"did you mean {' or '.join(near)}?" if near else None
         if hint is None:
-            hint = "use d, R, t, emergency_distance, alert_distance or CONTROLLER.base|dist|delay"
+            hint = "use d, R, t, emergency_distance, alert_distance, horizon or CONTROLLER.TERM"
         raise error(f"unknown parameter {stripped!r}", text.find(stripped) + 1, hint)
     if ":" in spec:
         fields = spec.split(":")
@@ -156,6 +163,8 @@ def _number(text: str, item: str, col: int, position: int) -> float:
 def _refused(name: str, value: float) -> str | None:
     if name in DISTANCE_NAMES and value <= 0:
         return f"distances must be > 0 m, not {value:g}"
+    if name in PREDICTION_NAMES and not 0 <= value <= MAX_HORIZON:
+        return f"the horizon must be within 0..{MAX_HORIZON:g} s, not {value:g}"
     if name.endswith((".dist", ".delay")) and value < 0:
         return f"the {name.rsplit('.', 1)[1]} coefficient must be >= 0, not {value:g}"
     return None

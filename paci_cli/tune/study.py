@@ -21,6 +21,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from paci_cli.human.prediction.separation import PredictionOverride
 from paci_cli.human.sensor import SensorOptions
 from paci_cli.human.synth import Obstruction
 from paci_cli.sweep.execution import Job, Scenario, job_seed
@@ -69,8 +70,9 @@ class TuneOptions:
         name: the study's name in the storage.
         humans: trace files (times from the first tuned segment's start), or
         obstruction: the synthetic forearm; neither: nobody.
-        sensor, rate, confirm_after, separation, planning_budget, planning_latency: as for
-            ``paci sweep`` (:class:`paci_cli.sweep.study.SweepOptions`).
+        sensor, rate, confirm_after, separation, planning_budget, planning_latency,
+            prediction: as for ``paci sweep`` (:class:`paci_cli.sweep.study.SweepOptions`;
+            a searched ``horizon`` replaces the prediction's).
         reclaim: re-run every RUNNING trial, including those of other hosts (only when no
             other machine is working on the study).
     """
@@ -96,6 +98,7 @@ class TuneOptions:
     separation: SeparationParameters = field(default_factory=SeparationParameters)
     planning_budget: int | None = None
     planning_latency: float | None = None
+    prediction: PredictionOverride | None = None
     reclaim: bool = False
 
 
@@ -197,6 +200,7 @@ def run_tune(
             confirm_after=options.confirm_after,
             planning_budget=options.planning_budget,
             planning_latency=options.planning_latency,
+            prediction=options.prediction,
         )
         for trace in traces
     ]
@@ -364,6 +368,7 @@ def _config(
         "separation": asdict(options.separation),
         "planning_budget": options.planning_budget,
         "planning_latency": options.planning_latency,
+        "prediction": asdict(options.prediction) if options.prediction else None,
     }
 
 

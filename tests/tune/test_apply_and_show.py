@@ -145,3 +145,17 @@ def test_bad_input_is_a_located_error_and_no_study_is_made(args, expected, plan_
     assert result.exit_code == 1
     assert expected in result.output
     assert not db.exists()
+
+
+def test_apply_writes_the_searched_horizon_and_the_studys_predictor(plan_file, tmp_path):
+    from paci_cli.human.prediction.separation import PredictionOverride
+
+    db = tmp_path / "h.db"
+    prediction = PredictionOverride("constant_velocity", None)
+    space = ("d=0.05,0.08", "R=0.1", "horizon=0:0.5")
+    run_tune(plan_file, options(db, space=space, trials=1, batch=1, prediction=prediction))
+    found = tune_findings(str(db))
+    out = apply_tune_trial(str(db), "tune", 0, TASK, tmp_path / "h.yaml")
+    behavior = next(s for s in load_task(out).task.segments if s.id == SEGMENT).behavior
+    assert behavior.predictor == "constant_velocity"
+    assert behavior.horizon == found.trials[0].params["horizon"]

@@ -21,9 +21,11 @@ def _where(err: pytest.ExceptionInfo[UserError]) -> tuple[str, int, int, str, st
 
 
 def test_ranges_choices_log_and_the_short_cost_names():
-    space = Space.parse(["d=0.02:0.15", "R=0.03:0.3:log", "reconnect.base=1,3,6"], CONTROLLERS)
-    assert space.names == ["d", "R", "costs.reconnect.base"]
-    d, r, base = space.parameters
+    space = Space.parse(
+        ["d=0.02:0.15", "R=0.03:0.3:log", "reconnect.base=1,3,6", "horizon=0:1.5"], CONTROLLERS
+    )
+    assert space.names == ["d", "R", "costs.reconnect.base", "horizon"]
+    d, r, base, _ = space.parameters
     assert (d.low, d.high, d.log, d.choices) == (0.02, 0.15, False, None)
     assert r.log and r.distribution().log
     assert base.choices == (1.0, 3.0, 6.0)
@@ -42,6 +44,8 @@ def test_ranges_choices_log_and_the_short_cost_names():
         ("R=0.1:x", "'x' is not a number", 7, None),
         ("R=0.01:1:lin", "expected LOW:HIGH or LOW:HIGH:log", 3, None),
         ("replan.dist=-1:2", "the dist coefficient must be >= 0", 13, None),
+        ("horizon=0:11", "the horizon must be within 0..10 s, not 11", 11, None),
+        ("horizn=0:1", "unknown parameter 'horizn'", 1, "did you mean horizon?"),
         ("replan.base=-1:2:log", "a log range needs LOW > 0", 13, None),
         ("R", "expected NAME=LOW:HIGH", 1, None),
     ],
