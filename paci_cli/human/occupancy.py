@@ -9,6 +9,7 @@ occupancy volumes (HOVs): volume k holds the voxels whose probability is at leas
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from pathlib import Path
@@ -47,6 +48,12 @@ def parse_timeline(text: str) -> list[tuple[int, float, float]]:
     Raises:
         ValueError: the text is not such a timeline, or an occupation ends before it starts.
     """
+    return list(_parse_timeline(text))
+
+
+@functools.lru_cache(maxsize=65536)
+def _parse_timeline(text: str) -> tuple[tuple[int, float, float], ...]:
+    """:func:`parse_timeline`, remembered while one file loads (validated, then used)."""
     out: list[tuple[int, float, float]] = []
     for part in text.split():
         match = _SPAN.fullmatch(part)
@@ -62,7 +69,7 @@ def parse_timeline(text: str) -> list[tuple[int, float, float]]:
             if not sep or not (math.isfinite(start) and math.isfinite(end) and start <= end):
                 raise ValueError(f"{span!r} in {part!r}: START-END [s], finite, START <= END")
             out.append((trace, start, end))
-    return out
+    return tuple(out)
 
 
 def _valid_timeline(text: str) -> str:
@@ -190,6 +197,8 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
         VolumeFileError: with every problem found.
     """
     from paci_cli.formats.yaml_loader import YamlLoadError, load_yaml_file
+
+    _parse_timeline.cache_clear()  # shared by this file's validation and use only
 
     name = display if display is not None else str(path)
     fast = _fast_data(path)

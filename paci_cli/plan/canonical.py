@@ -93,14 +93,15 @@ def dumps_plan(data: dict[str, Any]) -> str:
     """
     trajectories: list[Any] = []
     text = dumps(_stand_in(data, trajectories))
+    tokens = [json.dumps(_SENTINEL.format(index)) for index in range(len(trajectories))]
+    # sorted keys put a segment's candidates before its trajectory: splice by position
+    places = sorted((text.find(token), index) for index, token in enumerate(tokens))
+    if places and places[0][0] < 0:  # pragma: no cover - cannot happen: every stand-in is there
+        return dumps(data)
     pieces: list[str] = []
     done = 0
-    for index, trajectory in enumerate(trajectories):
-        token = json.dumps(_SENTINEL.format(index))
-        at = text.find(token, done)
-        if at < 0:  # pragma: no cover - cannot happen: every stand-in is in the text
-            return dumps(data)
-        pieces += [text[done:at], dumps_numbers(trajectory)]
-        done = at + len(token)
+    for at, index in places:
+        pieces += [text[done:at], dumps_numbers(trajectories[index])]
+        done = at + len(tokens[index])
     pieces.append(text[done:])
     return "".join(pieces)

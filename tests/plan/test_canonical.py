@@ -77,3 +77,24 @@ def test_the_written_file_is_the_canonical_json_of_the_sealed_plan(plan, tmp_pat
     assert data["content_sha256"] == hashlib.sha256(_reference(body).encode()).hexdigest()
     assert data["content_sha256"] == content_hash(data) == sealed.content_sha256
     assert sealed == seal(plan)
+
+
+def test_a_plan_with_candidates_takes_the_fast_path(plan, monkeypatch):
+    # sorted keys put "candidates" before "trajectory": every stand-in must still be spliced
+    from paci_cli.plan import canonical
+
+    data = plan.model_dump(mode="json")
+    segment = data["segments"][0]
+    candidate = {"threshold": 0.5, "trajectory": segment["trajectory"]}
+    data["segments"][0] = {**segment, "candidates": [candidate, dict(candidate)]}
+    expected = _reference(data)
+    whole = []
+    real = canonical.dumps
+
+    def spy(value):
+        whole.append("trajectory" in json.dumps(value) and "\\u0000paci" not in real(value))
+        return real(value)
+
+    monkeypatch.setattr(canonical, "dumps", spy)
+    assert canonical.dumps_plan(data) == expected
+    assert not any(whole), "the whole plan went through json.dumps (the slow path)"
