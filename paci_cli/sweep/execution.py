@@ -26,6 +26,7 @@ from paci_cli.sweep.grid import cost_overrides, distances_of
 if TYPE_CHECKING:
     from paci_cli.human.trace import HumanTrace
     from paci_cli.kin.robot import RobotModel
+    from paci_cli.run.segment import SegmentRun
 
 STATUSES = ("completed", "failsafe", "timeout", "stalled", "failed")
 """Every status a row can have."""
@@ -48,8 +49,32 @@ OUTCOME_COLUMNS = (
     "validity_checks",
     "detour_time",
     "detour_length",
+    "alert_time",
 )
 """What a row reports of its execution, after point, repeat, seed and the parameters."""
+
+
+class AlertClock:
+    """Counts the control cycles whose sensed separation is inside the alert distance.
+
+    Called by the online loop every cycle (``simulate(on_cycle=...)``); ``total`` [s] is the
+    time inside, whatever the behaviour (the alarm itself sounds only where a behaviour has
+    the ``alert`` controller).
+    """
+
+    def __init__(self, step: float) -> None:
+        self.step = step
+        self.cycles = 0
+
+    def __call__(self, t: float, segment: SegmentRun, distance: float) -> None:
+        """One cycle at ``t`` [s] with separation ``distance`` [m] in ``segment``."""
+        if distance <= segment.distances.alert:
+            self.cycles += 1
+
+    @property
+    def total(self) -> float:
+        """Time inside the alert distance [s]."""
+        return self.cycles * self.step
 
 
 @dataclass(frozen=True)
@@ -215,8 +240,14 @@ def execute(job: Job) -> dict[str, Any]:
         **{k: round(v, 6) for k, v in job.values.items()},
     }
     try:
+        clock = AlertClock(1.0 / scenario.rate)
         result = simulate(
-            at_point(base, job.values), robot, trace, scenario.sensor.with_seed(job.seed), options
+            at_point(base, job.values),
+            robot,
+            trace,
+            scenario.sensor.with_seed(job.seed),
+            options,
+            on_cycle=clock,
         )
     except (KeyboardInterrupt, UserError):
         raise
@@ -225,7 +256,8 @@ def execute(job: Job) -> dict[str, Any]:
     if result.status == "interrupted":  # Ctrl-C inside the run: not a finished execution
         raise KeyboardInterrupt
     summary = result.summary.model_dump(mode="json", by_alias=True)
-    return {**head, **outcome(result.status, summary, result.events)}
+    row = {**head, **outcome(result.status, summary, result.events)}
+    return {**row, "alert_time": round(clock.total, 4)}
 
 
 def failed_outcome(reason: str) -> dict[str, Any]:

@@ -33,6 +33,7 @@ METRICS: dict[str, tuple[str, str]] = {
     "failsafe_rate": ("minimize", "fraction of executions ending in fail-safe [-]"),
     "margin": ("maximize", "t - S_p, margin to the ISO/TS 15066 protective distance [m]"),
     "stopped_time": ("minimize", "mean time stopped for the operator per execution [s]"),
+    "alert_time": ("minimize", "mean time inside the alert distance per execution [s]"),
 }
 """Every metric: its direction as an objective and its definition."""
 
@@ -170,6 +171,8 @@ def metrics_of(rows: Sequence[dict[str, Any]], margin: float) -> dict[str, float
     separations = [s for s in separations if math.isfinite(s)]
     stopped = [float(r["stopped_time"]) for r in ordered]
     stopped = [s for s in stopped if math.isfinite(s)]
+    alerted = [float(r.get("alert_time", math.nan)) for r in ordered]  # older rows: absent
+    alerted = [a for a in alerted if math.isfinite(a)]
     n = len(ordered)
     return {
         "time": round(math.fsum(times) / len(times), 6) if times else math.nan,
@@ -180,6 +183,7 @@ def metrics_of(rows: Sequence[dict[str, Any]], margin: float) -> dict[str, float
         else math.nan,
         "margin": round(margin, 6),
         "stopped_time": round(math.fsum(stopped) / len(stopped), 6) if stopped else math.nan,
+        "alert_time": round(math.fsum(alerted) / len(alerted), 6) if alerted else math.nan,
     }
 
 

@@ -350,3 +350,25 @@ def test_a_trace_file_is_matched_by_its_bytes_on_resume(plan_file, tmp_path):
     with pytest.raises(UserError) as err:
         run_sweep(plan_file, tmp_path / "out", options(**settings, resume=True))
     assert "made with human =" in err.value.diagnostics[0].message
+
+
+def test_rows_count_the_time_inside_the_alert_distance(reference):
+    # the forearm lies across the path for 15 s: the alarm is on for part of every execution,
+    # and never longer than the execution itself
+    out, _ = reference
+    rows = _table(out / "results.csv")
+    for row in rows:
+        alerted = float(row["alert_time"])
+        assert 0 < alerted <= float(row["execution_time"]) + 1e-9
+
+
+def test_the_alert_clock_counts_cycles_inside_the_segments_alert_distance():
+    from types import SimpleNamespace
+
+    from paci_cli.sweep.execution import AlertClock
+
+    clock = AlertClock(0.01)
+    segment = SimpleNamespace(distances=SimpleNamespace(alert=0.3))
+    for distance in (0.5, 0.3, 0.2, float("inf"), 0.29):
+        clock(0.0, segment, distance)
+    assert clock.total == pytest.approx(0.03)
