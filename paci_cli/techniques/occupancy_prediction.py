@@ -123,16 +123,16 @@ def cell_distances(
         return np.full((len(q), len(centres)), np.inf)
     data = robot.model.createData()
     geometry_data = robot.collision_model.createData()
-    starts = np.empty((len(q), len(shapes), 3))
-    ends = np.empty_like(starts)
+    frames = np.empty((len(q), len(shapes), 4, 4))  # each shape's placement per configuration
+    placements = geometry_data.oMg
     for n, config in enumerate(q):
         pin.forwardKinematics(robot.model, data, config)
         pin.updateGeometryPlacements(robot.model, data, robot.collision_model, geometry_data)
-        for m, (k, _, half) in enumerate(shapes):
-            placement = geometry_data.oMg[k]
-            axis = placement.rotation[:, 2] * half
-            starts[n, m] = placement.translation - axis
-            ends[n, m] = placement.translation + axis
+        frames[n] = [placements[k].homogeneous for k, _, _ in shapes]
+    halves = np.array([half for _, _, half in shapes])
+    axis = frames[:, :, :3, 2] * halves[None, :, None]
+    starts = frames[:, :, :3, 3] - axis
+    ends = frames[:, :, :3, 3] + axis
     radii = np.array([r for _, r, _ in shapes])
     out = np.full((len(q), len(centres)), np.inf)
     points = np.concatenate([starts.reshape(-1, 3), ends.reshape(-1, 3)])
