@@ -56,3 +56,20 @@ Horizon = Annotated[
         show_default=False,
     ),
 ]
+
+# the executors and the emulated cell that `paci sweep` and `paci tune` share
+Workers = Annotated[int, typer.Option(help="Local worker processes (0: all cores).", min=0)]
+Scheduler = Annotated[str | None, typer.Option(help="Dask scheduler address tcp://HOST:PORT.")]
+DaskLocal = Annotated[
+    int | None, typer.Option(help="Start a Dask LocalCluster of N workers.", min=1)
+]
+ControlRate = Annotated[float, typer.Option(help="Control rate [Hz].", min=1, max=10000)]
+SensorRate = Annotated[float, typer.Option(help="Sensor rate [Hz].", min=0.1)]
+SensorNoise = Annotated[float, typer.Option(help="Uniform noise ± [m].", min=0)]
+SensorLatency = Annotated[float, typer.Option(help="Sensor latency [s].", min=0)]
+StaleAfter = Annotated[
+    float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
+]
+ConfirmAfter = Annotated[float, typer.Option(help="Emulated operator at waits [s].", min=0)]
+HumanSpeed = Annotated[float, typer.Option(help="S_p: human approach speed [m/s].", min=0)]
+Intrusion = Annotated[float, typer.Option(help="S_p: intrusion distance C [m].", min=0)]

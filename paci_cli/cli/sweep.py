@@ -8,7 +8,23 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from paci_cli.cli.boundary import boundary
-from paci_cli.cli.options import Horizon, PlanningBudget, PlanningLatency, Predict
+from paci_cli.cli.options import (
+    ConfirmAfter,
+    ControlRate,
+    DaskLocal,
+    Horizon,
+    HumanSpeed,
+    Intrusion,
+    PlanningBudget,
+    PlanningLatency,
+    Predict,
+    Scheduler,
+    SensorLatency,
+    SensorNoise,
+    SensorRate,
+    StaleAfter,
+    Workers,
+)
 from paci_cli.cli.options import planning_latency as parse_planning_latency
 
 if TYPE_CHECKING:
@@ -109,31 +125,21 @@ def sweep(
     resume: Annotated[
         bool, typer.Option(help="Keep the executions already in DIR (of this same sweep).")
     ] = False,
-    workers: Annotated[int, typer.Option(help="Local worker processes (0: all cores).", min=0)] = 0,
-    scheduler: Annotated[
-        str | None, typer.Option(help="Dask scheduler address tcp://HOST:PORT.")
-    ] = None,
-    dask_local: Annotated[
-        int | None, typer.Option(help="Start a Dask LocalCluster of N workers.", min=1)
-    ] = None,
-    rate: Annotated[float, typer.Option(help="Control rate [Hz].", min=1, max=10000)] = 100.0,
-    sensor_rate: Annotated[float, typer.Option(help="Sensor rate [Hz].", min=0.1)] = 5.0,
-    sensor_noise: Annotated[float, typer.Option(help="Uniform noise ± [m].", min=0)] = 0.01,
-    sensor_latency: Annotated[float, typer.Option(help="Sensor latency [s].", min=0)] = 0.0,
-    stale_after: Annotated[
-        float | None, typer.Option(help="A part not refreshed this long [s] is a fault.", min=0.01)
-    ] = None,
-    confirm_after: Annotated[
-        float, typer.Option(help="Emulated operator at waits [s].", min=0)
-    ] = 2.0,
+    workers: Workers = 0,
+    scheduler: Scheduler = None,
+    dask_local: DaskLocal = None,
+    rate: ControlRate = 100.0,
+    sensor_rate: SensorRate = 5.0,
+    sensor_noise: SensorNoise = 0.01,
+    sensor_latency: SensorLatency = 0.0,
+    stale_after: StaleAfter = None,
+    confirm_after: ConfirmAfter = 2.0,
     planning_budget: PlanningBudget = None,
     planning_latency: PlanningLatency = "model",
     predict: Predict = None,
     horizon: Horizon = None,
-    human_speed: Annotated[
-        float, typer.Option(help="S_p: human approach speed [m/s].", min=0)
-    ] = 1.6,
-    intrusion: Annotated[float, typer.Option(help="S_p: intrusion distance C [m].", min=0)] = 0.0,
+    human_speed: HumanSpeed = 1.6,
+    intrusion: Intrusion = 0.0,
     allow_stale: Annotated[
         bool, typer.Option("--allow-stale", help="Use the plan even if its task file changed.")
     ] = False,

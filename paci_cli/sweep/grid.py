@@ -129,7 +129,7 @@ def parse_axis(text: str, position: int = 0) -> Axis:
         values = tuple(_number(text, v, c, position) for v, c in zip(items, cols, strict=True))
         columns = cols
     for value, col in zip(values, columns, strict=True):
-        problem = _refused(stripped, value)
+        problem = refused_value(stripped, value)
         if problem is not None:
             raise error(problem, col)
     return Axis(stripped, tuple(round(v, 12) for v in values), text, position)
@@ -147,8 +147,8 @@ def _number(text: str, item: str, col: int, position: int) -> float:
     return value
 
 
-def _refused(name: str, value: float) -> str | None:
-    """Why a task file would refuse ``value`` for ``name``, or None."""
+def refused_value(name: str, value: float) -> str | None:
+    """Why a task file would refuse ``value`` for parameter ``name``, or None (grid and tune)."""
     if name in DISTANCE_NAMES and value <= 0:
         return f"distances must be > 0 m, not {value:g}"
     if name in PREDICTION_NAMES and not 0 <= value <= MAX_HORIZON:

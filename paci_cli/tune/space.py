@@ -21,9 +21,9 @@ from paci_cli.errors import Diagnostic, UserError
 from paci_cli.sweep.grid import (
     COST_TERMS,
     DISTANCE_NAMES,
-    MAX_HORIZON,
     PREDICTION_NAMES,
     distances_of,
+    refused_value,
 )
 
 if TYPE_CHECKING:
@@ -142,7 +142,7 @@ def parse_parameter(text: str, position: int, controllers: set[str]) -> Paramete
             raise error("a value is listed twice", value_col)
         param = Parameter(full, min(values), max(values), False, values, text, position)
     for value, col in zip(values, cols, strict=False):
-        problem = _refused(full, value)
+        problem = refused_value(full, value)
         if problem is not None:
             raise error(problem, col)
     return param
@@ -158,16 +158,6 @@ def _number(text: str, item: str, col: int, position: int) -> float:
     if not math.isfinite(value):
         raise space_error(f"--space {text!r}: values must be finite numbers", position, col)
     return value
-
-
-def _refused(name: str, value: float) -> str | None:
-    if name in DISTANCE_NAMES and value <= 0:
-        return f"distances must be > 0 m, not {value:g}"
-    if name in PREDICTION_NAMES and not 0 <= value <= MAX_HORIZON:
-        return f"the horizon must be within 0..{MAX_HORIZON:g} s, not {value:g}"
-    if name.endswith((".dist", ".delay")) and value < 0:
-        return f"the {name.rsplit('.', 1)[1]} coefficient must be >= 0, not {value:g}"
-    return None
 
 
 class Space:
