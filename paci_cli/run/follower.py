@@ -75,6 +75,10 @@ class Follower:
         self._row_velocity = False
         """True when the last command's velocity is also the samples' own difference there."""
         self._differences: tuple[float, FloatArray, FloatArray] | None = None
+        self._rows: list[list[float]] | None = None
+        """The reference's positions as Python floats (for :meth:`_fits`), made on first use."""
+        self._limit_list: list[float] = self.limits.tolist()
+        self._last_lists: tuple[list[float], list[float], list[float]] = ([], [], [])
         if initial is None:
             start = reference.q[0].copy()
             initial = Command(start, np.zeros_like(start), np.zeros_like(start))
@@ -122,14 +126,53 @@ class Follower:
         v = (q - self.last.q) / dt
         return float(np.max(np.abs(v - self.last.qd) / (self.limits * dt))), q
 
+    def _fits(self, advance: float, dt: float) -> bool:
+        """True when an advance Δ [s] keeps every joint's acceleration within the limits.
+
+        The same arithmetic as :meth:`_excess` (and :meth:`position`) on Python floats, one
+        joint at a time: IEEE operations on doubles give the same bits as numpy's, and only
+        the comparison with 1 is needed, so the first joint over the limit ends the test.
+        """
+        rows = self._rows
+        if rows is None:
+            rows = self._rows = self._q.tolist()
+        last_q, last_qd, scaled = self._last_lists
+        duration = self._duration
+        tau = min(duration, self.tau + advance)
+        if self._n == 1 or tau <= 0:
+            row = rows[0]
+        elif tau >= duration:
+            row = rows[-1]
+        else:
+            x = tau * self._inverse_step
+            i = int(x + 0.5)
+            if -1e-9 < x - i < 1e-9:
+                row = rows[i]
+            else:
+                i = min(int(x), self._n - 2)
+                s = x - i
+                # position(): q_i + s (q_{i+1} - q_i), joint by joint
+                for a, b, lq, lqd, limit in zip(
+                    rows[i], rows[i + 1], last_q, last_qd, scaled, strict=True
+                ):
+                    if not abs((a + s * (b - a) - lq) / dt - lqd) / limit <= 1.0:
+                        return False
+                return True
+        for q, lq, lqd, limit in zip(row, last_q, last_qd, scaled, strict=True):
+            if not abs((q - lq) / dt - lqd) / limit <= 1.0:
+                return False
+        return True
+
     def _choose(self, target: float, dt: float) -> tuple[float, FloatArray]:
         """The admissible advance nearest ``target`` [s] and the position it reaches."""
-        excess, q = self._excess(target, dt)
-        if excess <= 1.0:
-            return target, q
+        last = self.last
+        scaled = [limit * dt for limit in self._limit_list]  # self.limits * dt, joint by joint
+        self._last_lists = (last.q.tolist(), last.qd.tolist(), scaled)
+        duration = self._duration
+        if self._fits(target, dt):
+            return target, self.position(min(duration, self.tau + target))
         low = self._advance
-        low_excess, low_q = self._excess(low, dt)
-        if low_excess > 1.0:  # keeping the rate is not admissible (rare): least excess
+        if not self._fits(low, dt):  # keeping the rate is not admissible (rare): least excess
             candidates = [low + (target - low) * k / 8 for k in range(9)]
             scored = [(*self._excess(c, dt), c) for c in candidates]
             best = min(scored, key=lambda s: s[0])
@@ -137,12 +180,11 @@ class Follower:
         high = target
         for _ in range(BISECTIONS):
             middle = 0.5 * (low + high)
-            excess, q = self._excess(middle, dt)
-            if excess <= 1.0:
-                low, low_q = middle, q
+            if self._fits(middle, dt):
+                low = middle
             else:
                 high = middle
-        return low, low_q
+        return low, self.position(min(duration, self.tau + low))
 
     def step(self, dt: float, target_sigma: float) -> Command:
         """Advance one control cycle of ``dt`` [s] towards rate ``target_sigma`` ∈ [0, 1]."""

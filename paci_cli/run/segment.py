@@ -109,7 +109,11 @@ class SegmentRun:
         }
         self.stats = SegmentStats()
         self.costs: dict[str, float] = {}
-        self._table = [(name, behavior.costs[name]) for name in behavior.controllers]
+        self._table = [
+            (name, cost.base, cost.dist, cost.delay)
+            for name, cost in ((n, behavior.costs[n]) for n in behavior.controllers)
+        ]
+        """(controller, C_base, C_dist, C_delay) of each controller of the behaviour."""
         self.failures: dict[str, int] = {}
         self.obstacle_stopped = False
         self.on_original = True
@@ -244,11 +248,18 @@ class SegmentRun:
 
     # -- the cycle -------------------------------------------------------------------------
     def _evaluate(self, distance: float, delay: float) -> dict[str, float]:
+        """Each controller's cost: paper Eq. 1 plus the failure penalty.
+
+        The arithmetic of :meth:`CostRef.evaluate` inlined: C_base + C_dist / d + C_delay · delay.
+        """
         inverse = 0.0 if math.isinf(distance) else 1.0 / max(distance, MIN_DISTANCE)
         failures = self.failures
         self.costs = {
-            name: cost.evaluate(inverse, delay) + FAILURE_PENALTY * failures.get(name, 0)
-            for name, cost in self._table
+            name: base
+            + dist * inverse
+            + per_delay * delay
+            + FAILURE_PENALTY * failures.get(name, 0)
+            for name, base, dist, per_delay in self._table
         }
         return self.costs
 

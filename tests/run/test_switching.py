@@ -15,10 +15,11 @@ INF = math.inf
 
 def with_costs(segment, **costs):
     """Give a running segment another cost table (controllers unchanged)."""
-    table = dict(segment._table)
+    table = {name: (name, base, dist, delay) for name, base, dist, delay in segment._table}
     for name, (base, dist, delay) in costs.items():
-        table[name] = CostRef(base=base, dist=dist, delay=delay)
-    segment._table = list(table.items())
+        cost = CostRef(base=base, dist=dist, delay=delay)
+        table[name] = (name, cost.base, cost.dist, cost.delay)
+    segment._table = list(table.values())
 
 
 def test_the_cheapest_controller_with_nobody_near_starts(plan_a, robot_a):
