@@ -91,25 +91,30 @@ class CollisionWorld:
         self.model = robot.model
         self.data = robot.model.createData()
         self.geometry = pin.GeometryModel()
+        # The obstacles come first in the geometry (the broad phase tests the boxes in this
+        # order, and a blocked configuration is then found at its first pair); the pairs keep
+        # the order robot shape by robot shape, as :meth:`contacts` reports them.
         self.owner: list[str] = []
-        for obj, info in zip(robot.collision_model.geometryObjects, robot.geometries, strict=True):
-            self.geometry.addGeometryObject(
-                pin.GeometryObject(obj.name, obj.parentJoint, obj.placement, obj.geometry)
-            )
-            self.owner.append(info.link)
-        robot_count = len(self.owner)
         for shape in obstacles:
             self.geometry.addGeometryObject(
                 pin.GeometryObject(f"obstacle:{shape.name}", 0, shape.placement(), shape.geometry())
             )
             self.owner.append(shape.name)
+        self.robot_offset = len(self.owner)
+        """Index of the robot's first shape in :attr:`geometry` (its shapes follow in order)."""
+        for obj, info in zip(robot.collision_model.geometryObjects, robot.geometries, strict=True):
+            self.geometry.addGeometryObject(
+                pin.GeometryObject(obj.name, obj.parentJoint, obj.placement, obj.geometry)
+            )
+            self.owner.append(info.link)
+        offset = self.robot_offset
         for i, j in robot.self_pairs:
-            self.geometry.addCollisionPair(pin.CollisionPair(i, j))
+            self.geometry.addCollisionPair(pin.CollisionPair(offset + i, offset + j))
         for i, info in enumerate(robot.geometries):
             if info.joint == 0:
                 continue
-            for k in range(robot_count, len(self.owner)):
-                self.geometry.addCollisionPair(pin.CollisionPair(i, k))
+            for k in range(offset):
+                self.geometry.addCollisionPair(pin.CollisionPair(offset + i, k))
         self.geometry_data = self.geometry.createData()
         if margin > 0:  # obstacles only: the robot's own shapes sit closer than that
             requests = self.geometry_data.collisionRequests
@@ -118,6 +123,42 @@ class CollisionWorld:
 
         if gripper_width is not None:
             self.set_gripper_width(gripper_width)
+        self._broadphase: pin.BroadPhaseManager_NaiveCollisionManager | None = None
+        self._use_broadphase()
+
+    def _use_broadphase(self) -> None:
+        """Check collisions through an AABB pre-test in C++ where that gives the same answers.
+
+        pinocchio's broad phase (:func:`pin.computeCollisions` on a ``BroadPhaseManager``)
+        tests only the pairs whose boxes overlap, each box grown by half of its pairs' largest
+        ``security_margin + break_distance`` (0.5 mm at least), and runs the very pair test of
+        the full loop on them; a skipped pair is therefore farther apart than its margin, where
+        that test answers "free" too. The naive manager (every box against every box) is the
+        cheapest for a scene of this size. A shape without volume would be left out by the
+        manager, so such a world keeps the full loop.
+        """
+        for obj in self.geometry.geometryObjects:
+            obj.geometry.computeLocalAABB()
+            if not obj.geometry.aabb_local.volume() > 0.0:
+                self._broadphase = None
+                return
+        self._broadphase = pin.BroadPhaseManager_NaiveCollisionManager(
+            self.model, self.geometry, self.geometry_data
+        )
+
+    def set_capsule(self, index: int, radius: float, length: float, placement: pin.SE3) -> None:
+        """Resize and move the capsule obstacle of geometry ``index`` in place [m].
+
+        ``length`` is the cylindrical part's, as in ``coal.Capsule(radius, length)``.
+        """
+        obj = self.geometry.geometryObjects[index]
+        shape = obj.geometry
+        shape.radius = radius
+        shape.halfLength = length / 2.0  # as coal.Capsule(radius, length) holds it
+        shape.computeLocalAABB()  # the broad phase's box of it
+        obj.placement = placement
+        if not shape.aabb_local.volume() > 0.0:
+            self._broadphase = None
 
     def with_margin(self, margin: float) -> CollisionWorld:
         """The same robot, obstacles and gripper width, with another security margin [m]."""
@@ -126,11 +167,13 @@ class CollisionWorld:
     def set_gripper_width(self, width: float) -> None:
         """Move the fingers to opening ``width`` [m] (robots whose URDF models them)."""
         for index, placement in self.robot.finger_placements(width):
-            self.geometry.geometryObjects[index].placement = placement
+            self.geometry.geometryObjects[self.robot_offset + index].placement = placement
         self.gripper_width = width
 
     def in_collision(self, q: FloatArray) -> bool:
         """True when configuration ``q`` [rad] collides (stops at the first contact)."""
+        if self._broadphase is not None:
+            return bool(pin.computeCollisions(self.model, self.data, self._broadphase, q, True))
         return bool(
             pin.computeCollisions(self.model, self.data, self.geometry, self.geometry_data, q, True)
         )

@@ -148,9 +148,11 @@ class HumanWorlds:
             ObstacleShape(f"human:{k}", "capsule", (0.01, 0.0), (0.0, 0.0, 0.0))
             for k in range(count)
         ]
-        self.exact = CollisionWorld(robot, [*static, *placeholders])
+        # the human first: its pairs are tested first, and most blocked configurations of a
+        # failing attempt are blocked by the human
+        self.exact = CollisionWorld(robot, [*placeholders, *static])
         self.padded = self.exact.with_margin(PLANNING_MARGIN)
-        self.first = len(robot.geometries) + len(static)
+        self.first = 0  # the placeholders are the first shapes of both worlds
         self.count = count
 
     def place(self, capsules: CapsuleSet, inflation: float) -> HumanWorlds:
@@ -159,10 +161,7 @@ class HumanWorlds:
             placement = shape.placement()
             radius, length = shape.dims
             for world in (self.exact, self.padded):
-                obj = world.geometry.geometryObjects[self.first + k]
-                obj.geometry.radius = radius
-                obj.geometry.halfLength = length / 2.0  # as coal.Capsule(radius, length) holds it
-                obj.placement = placement
+                world.set_capsule(self.first + k, radius, length, placement)
         return self
 
 
