@@ -7,19 +7,67 @@ does what CubicSpline, ``PPoly.derivative`` and ``PPoly.__call__`` do, with the 
 point operations in the same order and the same LAPACK solve, so it gives the same numbers
 (tests/kin/test_spline.py compares them bit for bit), and it is the path object toppra's
 constraints and solver evaluate (``path(s, order)``, ``dof``, ``path_interval``).
+
+The tridiagonal solve is LAPACK's ``dgtsv`` from scipy's own extension module, called as
+``scipy.linalg.solve_banded`` calls it; the module is loaded without importing the
+``scipy.linalg`` package (about 0.1 s of a cold compile, most of it imports paci never uses).
 """
 
 from __future__ import annotations
+
+import importlib.machinery
+import importlib.util
+import sys
+import threading
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from paci_cli.kin.robot import FloatArray
 
+_FLAPACK = "scipy.linalg._flapack"
+_LOCK = threading.Lock()
+_GTSV: list[Callable[..., Any]] = []
+
+
+def _load_gtsv() -> Callable[..., Any]:
+    """The ``dgtsv`` of scipy, from its extension file while ``scipy.linalg`` is not loaded."""
+    if "scipy.linalg" not in sys.modules:
+        import scipy
+
+        folder = Path(scipy.__path__[0]) / "linalg"
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+            path = folder / f"_flapack{suffix}"
+            if not path.is_file():
+                continue
+            loader = importlib.machinery.ExtensionFileLoader(_FLAPACK, str(path))
+            spec = importlib.util.spec_from_file_location(_FLAPACK, path, loader=loader)
+            if spec is None:
+                break
+            module = importlib.util.module_from_spec(spec)
+            loader.exec_module(module)
+            # not left registered: scipy.linalg binds its own copy when it is imported
+            if sys.modules.get(_FLAPACK) is module:
+                del sys.modules[_FLAPACK]
+            return module.dgtsv  # type: ignore[no-any-return]
+    from scipy.linalg import lapack
+
+    return lapack.dgtsv  # type: ignore[no-any-return]
+
+
+def _gtsv() -> Callable[..., Any]:
+    """LAPACK ``dgtsv`` (the routine ``solve_banded((1, 1), ...)`` runs), loaded once."""
+    if not _GTSV:
+        with _LOCK:
+            if not _GTSV:
+                _GTSV.append(_load_gtsv())
+    return _GTSV[0]
+
 
 def _slopes(x: FloatArray, y: FloatArray) -> FloatArray:
     """First derivatives at the knots of the not-a-knot cubic spline (scipy's system)."""
-    from scipy.linalg import solve, solve_banded
-
     n = len(x)
     dx = np.diff(x)
     dxr = dx.reshape([dx.shape[0]] + [1] * (y.ndim - 1))
@@ -37,6 +85,8 @@ def _slopes(x: FloatArray, y: FloatArray) -> FloatArray:
         b[0] = 2 * slope[0]
         b[1] = 3 * (dxr[0] * slope[1] + dxr[1] * slope[0])
         b[2] = 2 * slope[1]
+        from scipy.linalg import solve  # rare (three waypoints): scipy.linalg itself
+
         m = b.shape[0]
         solved = solve(a, b.reshape(m, -1), overwrite_a=True, overwrite_b=True, check_finite=False)
         return np.asarray(solved, dtype=np.float64).reshape(b.shape)
@@ -63,9 +113,10 @@ def _slopes(x: FloatArray, y: FloatArray) -> FloatArray:
         d = x[-1] - x[-3]
         b[-1] = (dxr[-1] ** 2 * slope[-2] + (2 * d + dxr[-1]) * dxr[-2] * slope[-1]) / d
     m = b.shape[0]
-    solved = solve_banded(
-        (1, 1), a, b.reshape(m, -1), overwrite_ab=True, overwrite_b=True, check_finite=False
-    )
+    # solve_banded((1, 1), a, b, overwrite_ab=True, overwrite_b=True, check_finite=False)
+    _, _, _, solved, info = _gtsv()(a[2, :-1], a[1, :], a[0, 1:], b.reshape(m, -1), 1, 1, 1, 1)
+    if info != 0:
+        raise np.linalg.LinAlgError("singular matrix in the spline's tridiagonal system")
     return np.asarray(solved, dtype=np.float64).reshape(b.shape)
 
 
