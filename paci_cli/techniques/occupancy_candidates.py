@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from paci_cli.human.occupancy import Occupancy, VolumeFileError, load_volumes
+from paci_cli.kin import planning_fast
 from paci_cli.kin.collision import CollisionWorld, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.plan.model import CandidateRef, TrajectoryRef
@@ -152,7 +153,8 @@ def plan_with_volumes(spec: Any, job: SegmentJob) -> PlannedSegment:
             continue
         job.world = world
         try:
-            planned = finish(job, free_path(job, job.start, goal, ("goal",)), ("goal",))
+            path = free_path(job, job.start, goal, ("goal",), planning_fast.plan_joint_path)
+            planned = finish(job, path, ("goal",))
         except SegmentFailed as exc:
             planned_by_level.append((level, None, f"no path: {exc.message}", None))
             continue
