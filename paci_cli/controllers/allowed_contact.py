@@ -22,6 +22,10 @@ class AllowedContact(Controller):
         """The robot stays still."""
         return 0.0
 
+    def resting(self, situation: Situation) -> bool:
+        """Always: the robot stays still."""
+        return True
+
     def terminate(self, now: float) -> None:
         """Safety checks are restored."""
         self.segment.emit("contact_disabled", now)

@@ -96,6 +96,15 @@ class Controller:
         """Return the target path rate (0 or 1) for this cycle."""
         raise NotImplementedError
 
+    def resting(self, situation: Situation) -> bool:
+        """True when :meth:`update` would return 0 and change nothing in ``situation``.
+
+        The segment then keeps a robot at rest without calling :meth:`update` (the same
+        outcome, cheaper). The default promises nothing: a controller that does not override
+        this is always updated.
+        """
+        return False
+
     def terminate(self, now: float) -> None:
         """Called when another controller takes over (or the segment ends)."""
 

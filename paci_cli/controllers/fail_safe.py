@@ -17,3 +17,7 @@ class FailSafe(Controller):
     def update(self, situation: Situation) -> float:
         """Always stop."""
         return 0.0
+
+    def resting(self, situation: Situation) -> bool:
+        """Always: nothing moves."""
+        return True

@@ -87,6 +87,21 @@ class Replan(Controller):
         self.state = "planning"
         return self._finish(situation.t)
 
+    def resting(self, situation: Situation) -> bool:
+        """Stopped and neither finishing an attempt nor posing a new problem this cycle."""
+        if self.state == "following" or not self.blocked:
+            return False
+        if self.state == "planning":
+            attempt = self.pending
+            return attempt is None or situation.t < attempt.ready - 1e-9
+        if not situation.stopped or situation.t < self.next_attempt - 1e-9:
+            return True
+        if self.failures >= self.settings.max_failures:
+            return True
+        if self.failed is None:
+            return False
+        return self.failed.change(self.segment.problem(), self.segment.noise_allowance) is None
+
     def _finish(self, t: float) -> float:
         """Once the pending attempt's latency has passed: follow its detour, or back off."""
         attempt = self.pending

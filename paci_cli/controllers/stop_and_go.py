@@ -42,3 +42,13 @@ class StopAndGo(Controller):
             else:
                 self.clear_since = None
         return 0.0 if self.blocked else 1.0
+
+    def resting(self, situation: Situation) -> bool:
+        """Held for an obstacle, and this cycle neither starts nor ends the resume dwell."""
+        if not self.blocked:
+            return False
+        threshold = self.threshold()
+        if situation.distance > threshold + RESUME_HYSTERESIS:
+            since = self.clear_since
+            return since is not None and not situation.t - since >= RESUME_DWELL
+        return self.clear_since is None

@@ -22,11 +22,13 @@ class RunDiagnostics:
         planning: (kind, succeeded, wall time [s]) of every online planning attempt.
         cycle_times: wall time of every control cycle [s].
         planned_cycles: indices of the cycles in which an online plan was computed.
+        rested_cycles: cycles that kept the robot at rest the short way (``shortcut_rest``).
     """
 
     planning: list[tuple[str, bool, float]] = field(default_factory=list)
     cycle_times: list[float] = field(default_factory=list)
     planned_cycles: list[int] = field(default_factory=list)
+    rested_cycles: int = 0
 
 
 @dataclass
@@ -62,6 +64,8 @@ class RunContext:
     detours: list[tuple[str, CapsuleSet, float, FloatArray]] = field(default_factory=list)
     """(segment id, capsules sensed at planning, inflation kept [m], new path q) per detour."""
     cycle: int = 0
+    shortcut_rest: bool = True
+    """Cycles of a robot held at rest skip what cannot change them (same results)."""
     events: list[dict[str, Any]] = field(default_factory=list)
     listeners: list[Any] = field(default_factory=list)
     """Observers with an ``event(record)`` method, told of every event as it happens."""

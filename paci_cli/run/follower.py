@@ -79,6 +79,9 @@ class Follower:
         """The reference's positions as Python floats (for :meth:`_fits`), made on first use."""
         self._limit_list: list[float] = self.limits.tolist()
         self._last_lists: tuple[list[float], list[float], list[float]] = ([], [], [])
+        self.still = False
+        """True when the last step held a robot at rest that was at rest already: another
+        step at rate 0 gives the same command again (the segment may then skip it)."""
         if initial is None:
             start = reference.q[0].copy()
             initial = Command(start, np.zeros_like(start), np.zeros_like(start))
@@ -189,6 +192,7 @@ class Follower:
     def step(self, dt: float, target_sigma: float) -> Command:
         """Advance one control cycle of ``dt`` [s] towards rate ``target_sigma`` ∈ [0, 1]."""
         previous = self.last
+        self.still = False
         if self.done:
             q = self._q[-1]
             self.sigma = 0.0
@@ -217,6 +221,7 @@ class Follower:
             return self.last
         elif target == self._advance == 0.0 and not previous.qd.any():
             advance, q = 0.0, previous.q  # at rest and staying so
+            self.still = True  # v = (q - q) / dt = +0, a = (0 - ±0) / dt = +0: a fixed point
         else:
             advance, q = self._choose(target, dt)
             self.tau = min(self._duration, self.tau + advance)

@@ -109,6 +109,7 @@ class OnlineRun:
             ),
             noise_allowance=0.005 + 2.0 * sensor.noise,
             listeners=list(observers),
+            shortcut_rest=options.shortcut_rest,
         )
         self.nominal = sum(s.nominal_duration for s in plan.segments)
         self.max_time = (

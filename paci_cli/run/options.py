@@ -30,6 +30,9 @@ class RunOptions:
             confirm of the trace ends the k-th wait (at once if it came before the wait).
         prediction: ``--predict`` / ``--horizon``, replacing every segment's own predictor and
             horizon; ``None``: the plan's.
+        shortcut_rest: cycles that keep a robot at rest skip the controller's update and the
+            follower's step when neither can change anything (the same results, cheaper);
+            ``False`` runs every step in full (tests compare the two).
     """
 
     rate: float = 100.0
@@ -41,6 +44,7 @@ class RunOptions:
     wait_for_enter: Callable[[str], None] | None = None
     confirm_after: float | None = None
     prediction: PredictionOverride | None = None
+    shortcut_rest: bool = True
 
     def __post_init__(self) -> None:
         if not 1.0 <= self.rate <= 10_000.0:

@@ -278,20 +278,30 @@ class SegmentRun:
         self.stats.used.append("fail_safe")
         self.stats.switches.append({"time": round(t, 4), "from": previous, "to": "fail_safe"})
 
-    def _switch(self, t: float) -> None:
+    def _challenger(self, t: float) -> str | None:
+        """The controller the switching logic hands over to at ``t`` [s], if any (no change)."""
         if self.failsafe:
+            return None
+        active = self.active_name
+        costs = self.costs
+        best = min(costs, key=costs.__getitem__)
+        if best == active or t - self.active_since < SWITCH_DWELL:
+            return None
+        if self.controllers[active].committed:  # following its own detour: let it finish
+            return None
+        if self.controllers[active].blocked and not self.controllers[best].reacts:
+            return None  # held for an obstacle: resume by the holding controller's own rule
+        current = costs[active]
+        if costs[best] >= current - (SWITCH_MARGIN * abs(current) + 0.01):
+            return None
+        return best
+
+    def _switch(self, t: float) -> None:
+        best = self._challenger(t)
+        if best is None:
             return
         active = self.active_name
-        best = min(self.costs, key=lambda k: self.costs[k])
-        if best == active or t - self.active_since < SWITCH_DWELL:
-            return
-        if self.controllers[active].committed:  # following its own detour: let it finish
-            return
-        if self.controllers[active].blocked and not self.controllers[best].reacts:
-            return  # held for an obstacle: resume by the holding controller's own rule
         current = self.costs[active]
-        if self.costs[best] >= current - (SWITCH_MARGIN * abs(current) + 0.01):
-            return
         self.controllers[active].terminate(t)
         self.controllers[best].initialise(t)
         self.active_name = best
@@ -327,6 +337,10 @@ class SegmentRun:
         separation over the segment's prediction horizon [m], which the costs and the
         controllers then decide on (docs/prediction.md).
         """
+        if predicted is None and self.follower.still and self.run.shortcut_rest:
+            command = self._rest(t, dt, distance)
+            if command is not None:
+                return command
         self.stats.min_separation = min(self.stats.min_separation, distance)
         sensed, distance = distance, (distance if predicted is None else predicted)
         self.sensed = sensed
@@ -357,6 +371,32 @@ class SegmentRun:
             self.obstacle_stopped = False
             self.emit("resume", t, controller=self.active_name)
         return command
+
+    def _rest(self, t: float, dt: float, distance: float) -> Command | None:
+        """:meth:`step` for a robot at rest that stays so, or ``None`` when it may not.
+
+        When no switch is due and the active controller promises to change nothing
+        (:meth:`Controller.resting`), the controller's update and the follower's step are
+        skipped: the follower would give its last command again (a fixed point), so the
+        cycle has the outcome of a full step. What is done before ``None`` is returned, the
+        full step does again with the same values.
+        """
+        stats = self.stats
+        stats.min_separation = min(stats.min_separation, distance)
+        self.sensed = distance
+        self._evaluate(distance, stats.delay)
+        if self._challenger(t) is not None:
+            return None
+        controller = self.controllers[self.active_name]
+        if not controller.resting(Situation(t, distance, stats.delay, True)):
+            return None
+        if controller.blocked:
+            if not self.obstacle_stopped:
+                return None  # the first cycle held: the full step reports the stop
+            stats.delay += dt
+            stats.stopped_time += dt
+        self.run.diagnostics.rested_cycles += 1
+        return self.follower.last
 
     def finish(self, t: float) -> None:
         """Terminate the active controller at the segment's end."""
