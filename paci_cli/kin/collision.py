@@ -124,6 +124,8 @@ class CollisionWorld:
         if gripper_width is not None:
             self.set_gripper_width(gripper_width)
         self._broadphase: pin.BroadPhaseManager_NaiveCollisionManager | None = None
+        self._search: list[int] = []  # pairs in the order a new witness is looked for
+        self._witness = -1  # the pair that collided last, tested first (-1: none yet)
         self._use_broadphase()
 
     def _use_broadphase(self) -> None:
@@ -145,6 +147,11 @@ class CollisionWorld:
         self._broadphase = pin.BroadPhaseManager_NaiveCollisionManager(
             self.model, self.geometry, self.geometry_data
         )
+        pairs = list(self.geometry.collisionPairs)
+        scene = [k for k, p in enumerate(pairs) if p.second < self.robot_offset]
+        scene.sort(key=lambda k: pairs[k].second)  # obstacle by obstacle: the human first
+        robot = [k for k, p in enumerate(pairs) if p.second >= self.robot_offset]
+        self._search = [*scene, *robot]
 
     def set_capsule(self, index: int, radius: float, length: float, placement: pin.SE3) -> None:
         """Resize and move the capsule obstacle of geometry ``index`` in place [m].
@@ -172,11 +179,30 @@ class CollisionWorld:
 
     def in_collision(self, q: FloatArray) -> bool:
         """True when configuration ``q`` [rad] collides (stops at the first contact)."""
-        if self._broadphase is not None:
-            return bool(pin.computeCollisions(self.model, self.data, self._broadphase, q, True))
+        broadphase = self._broadphase
+        if broadphase is not None:
+            # The pair that collided last is tested first: in a blocked region it collides
+            # again, and one colliding pair is the answer of the whole test.
+            geometry, data = self.geometry, self.geometry_data
+            pin.updateGeometryPlacements(self.model, self.data, geometry, data, q)
+            if self._witness >= 0 and pin.computeCollision(geometry, data, self._witness):
+                return True
+            broadphase.update(False)
+            if not pin.computeCollisions(broadphase, True):
+                return False
+            self._find_witness()
+            return True
         return bool(
             pin.computeCollisions(self.model, self.data, self.geometry, self.geometry_data, q, True)
         )
+
+    def _find_witness(self) -> None:
+        """Remember a colliding pair of the configuration just placed (obstacle pairs first)."""
+        geometry, data = self.geometry, self.geometry_data
+        for k in self._search:
+            if pin.computeCollision(geometry, data, k):
+                self._witness = k
+                return
 
     def contacts(self, q: FloatArray) -> list[Contact]:
         """Every colliding pair at configuration ``q`` [rad], by link and obstacle names."""

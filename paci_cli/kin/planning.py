@@ -7,7 +7,6 @@ outlives the call (no "nanobind: leaked" reports at exit).
 
 from __future__ import annotations
 
-import itertools
 import math
 import time
 from collections.abc import Callable
@@ -132,23 +131,38 @@ def path_length(path: FloatArray) -> float:
 
 
 def motion_free(check: StateCheck, a: FloatArray, b: FloatArray, resolution: float) -> bool:
-    """True when every configuration on the segment a→b, ``resolution`` apart, is free."""
-    steps = max(1, math.ceil(float(np.max(np.abs(b - a))) / resolution))
-    return all(check(a + (b - a) * (k / steps)) for k in range(1, steps + 1))
+    """True when every configuration on the segment a→b, ``resolution`` apart, is free.
+
+    Point k of n is ``a + (b - a) * (k / n)``, computed for the whole segment at once and
+    checked in order from ``a``'s end, up to the first blocked one.
+    """
+    delta = b - a
+    steps = max(1, math.ceil(float(np.max(np.abs(delta))) / resolution))
+    points = a + delta * (np.arange(1, steps + 1) / steps)[:, None]
+    return all(map(check, points))  # lazily, in order: stops at the first blocked point
 
 
 def densify(path: FloatArray, step: float) -> FloatArray:
     """Insert points so that no joint moves more than ``step`` [rad] between neighbours.
 
-    Point k of n on the edge a→b is ``a + (b - a) * (k / n)``, computed for a whole edge at once.
+    Point k of n on the edge a→b is ``a + (b - a) * (k / n)``, computed for all edges at once.
     """
     path = np.asarray(path, dtype=float)
-    out = [path[:1]]
-    for a, b in itertools.pairwise(path):
-        n = max(1, math.ceil(float(np.max(np.abs(b - a))) / step))
-        fractions = np.arange(1, n + 1) / n
-        out.append(a + (b - a) * fractions[:, None])
-    return np.concatenate(out)
+    if len(path) < 2:
+        return path[:1].copy()
+    delta = path[1:] - path[:-1]
+    counts = np.maximum(np.ceil(np.abs(delta).max(axis=1) / step), 1.0).astype(np.int64)
+    total = int(counts.sum())
+    ends = np.cumsum(counts)
+    k = np.arange(1, total + 1) - np.repeat(ends - counts, counts)  # 1..n along each edge
+    fractions = k / np.repeat(counts, counts)
+    out = np.empty((total + 1, path.shape[1]))
+    out[0] = path[0]
+    out[1:] = (
+        np.repeat(path[:-1], counts, axis=0)
+        + np.repeat(delta, counts, axis=0) * (fractions[:, None])
+    )
+    return out
 
 
 def shortcut(path: FloatArray, check: StateCheck, resolution: float) -> FloatArray:
