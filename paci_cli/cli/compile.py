@@ -43,16 +43,20 @@ def compile(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress, no table.")] = False,
 ) -> None:
     """Plan every segment, insert connections, time-parameterise, write the plan."""
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
-
     from paci_cli.api import compile_task
-    from paci_cli.cli.render import print_plan_table
 
     if out is None:
         out = default_plan_path(task)
+    if quiet:  # nothing to display: rich is not even imported (a cold start pays for it)
+        compile_task(task, out, seed=seed, step=step, display=str(task))
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+    from paci_cli.cli.render import print_plan_table
+
     console = Console(stderr=True)
-    if quiet or not console.is_terminal:
+    if not console.is_terminal:
         plan = compile_task(task, out, seed=seed, step=step, display=str(task))
     else:
         with Progress(
@@ -70,7 +74,6 @@ def compile(
             plan = compile_task(
                 task, out, seed=seed, step=step, display=str(task), progress=advance
             )
-    if not quiet:
-        print_plan_table(plan)
-        total = plan.timings["total_s"] * 1000
-        print(f"wrote {out}: {len(plan.segments)} segments, compiled in {total:.0f} ms")
+    print_plan_table(plan)
+    total = plan.timings["total_s"] * 1000
+    print(f"wrote {out}: {len(plan.segments)} segments, compiled in {total:.0f} ms")

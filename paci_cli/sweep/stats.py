@@ -4,7 +4,8 @@ Execution times are positive and skewed (an execution that waits or goes around 
 longer than one that does not), and a point may have few completed executions. A Student-t
 interval of the mean assumes a symmetric distribution and, with few samples and one long
 execution, reaches below zero seconds. paci uses the **bias-corrected and accelerated (BCa)
-bootstrap** of the mean (``scipy.stats.bootstrap``, 9 999 resamples) instead: it adapts to the
+bootstrap** of the mean (``scipy.stats.bootstrap``'s numbers, 9 999 resamples, computed by
+:mod:`paci_cli.sweep.bootstrap` without importing ``scipy.stats``) instead: it adapts to the
 skew, and its bounds are means of resamples, so they lie within the observed times (never
 below zero). Its generator is seeded from the sweep's seed and the point, so the same rows give
 the same summary bytes. Below :data:`MIN_COMPLETED` completed executions any interval is a poor
@@ -16,7 +17,6 @@ from __future__ import annotations
 
 import hashlib
 import math
-import warnings
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -69,20 +69,9 @@ def time_stats(times: Sequence[float], seed: int) -> TimeStats:
         return TimeStats(n, mean, median, std, math.nan, math.nan, few)
     if float(np.ptp(data)) == 0.0:
         return TimeStats(n, mean, median, std, mean, mean, few)
-    from scipy.stats import bootstrap
+    from paci_cli.sweep.bootstrap import bca_mean_interval
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # degenerate jackknife warnings for tiny samples
-        result = bootstrap(
-            (data,),
-            np.mean,
-            n_resamples=RESAMPLES,
-            confidence_level=0.95,
-            method="BCa",
-            random_state=np.random.default_rng(seed),
-            vectorized=True,
-        )
-    low, high = float(result.confidence_interval.low), float(result.confidence_interval.high)
+    low, high = bca_mean_interval(data, RESAMPLES, 0.95, np.random.default_rng(seed))
     if not (math.isfinite(low) and math.isfinite(high)):
         low, high = float(np.min(data)), float(np.max(data))
     return TimeStats(n, mean, median, std, low, high, few)
