@@ -14,6 +14,9 @@ from typing import Any
 
 from paci_cli.sweep.stats import MIN_COMPLETED
 
+_SVG_SALT = "paci-sweep"
+"""Salt of the SVG's element ids: fixed, so the same summary gives the same SVG bytes."""
+
 
 def _value(row: dict[str, Any], key: str) -> float:
     try:
@@ -24,6 +27,7 @@ def _value(row: dict[str, Any], key: str) -> float:
 
 def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Path]:
     """Write ``out.png`` and ``out.svg`` (atomically) and return their paths."""
+    from matplotlib import rc_context
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -72,11 +76,15 @@ def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Pat
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
+    # tight_layout leaves a placeholder layout engine, which makes every savefig draw the
+    # whole figure once more without output; the layout is done, so no engine at all
+    fig.set_layout_engine(None)
     out.parent.mkdir(parents=True, exist_ok=True)
     paths = [out.with_suffix(".png"), out.with_suffix(".svg")]
     for path in paths:
         tmp = path.with_name(f".{path.name}.tmp")
-        fig.savefig(tmp, format=path.suffix[1:], metadata=_metadata(path.suffix))
+        with rc_context({"svg.hashsalt": _SVG_SALT}):  # SVG ids from the content, not random
+            fig.savefig(tmp, format=path.suffix[1:], metadata=_metadata(path.suffix))
         tmp.replace(path)
     return paths
 
