@@ -20,6 +20,7 @@ from pydantic import AfterValidator, Field, ValidationError, field_validator
 
 from paci_cli.errors import Diagnostic, UserError
 from paci_cli.formats.common import StrictModel
+from paci_cli.human.occupancy_read import fast_data, plain_episodes
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)]
 Seconds = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
@@ -115,14 +116,22 @@ class VoxelGrid(StrictModel):
     @field_validator("voxels")
     @classmethod
     def _valid_entries(cls, voxels: list[list[float]]) -> list[list[float]]:
-        for entry in voxels:
-            i, j, k, p, d = entry
+        entries = np.array(voxels, dtype=float).reshape(-1, 5)
+        with np.errstate(invalid="ignore"):
+            index = entries[:, :3]
+            bad = (index < 0).any(axis=1) | ~(np.isfinite(index) & (index == np.floor(index))).all(
+                axis=1
+            )
+            p, d = entries[:, 3], entries[:, 4]
+            bad |= ~((p >= 0.0) & (p <= 1.0) & np.isfinite(p)) | ~((d >= 0) & np.isfinite(d))
+        for n in np.nonzero(bad)[0][:1].tolist():  # the first bad entry, said as before
+            entry = voxels[n]
+            i, j, k, p_n, d_n = entry
             if min(i, j, k) < 0 or any(not float(v).is_integer() for v in (i, j, k)):
                 raise ValueError(f"voxel indices must be whole numbers >= 0, got {entry[:3]}")
-            if not 0.0 <= p <= 1.0 or not math.isfinite(p):
-                raise ValueError(f"probability {p} of voxel {entry[:3]} is outside [0, 1]")
-            if d < 0 or not math.isfinite(d):
-                raise ValueError(f"dwell {d} s of voxel {entry[:3]} must be >= 0")
+            if not 0.0 <= p_n <= 1.0 or not math.isfinite(p_n):
+                raise ValueError(f"probability {p_n} of voxel {entry[:3]} is outside [0, 1]")
+            raise ValueError(f"dwell {d_n} s of voxel {entry[:3]} must be >= 0")
         return voxels
 
 
@@ -139,6 +148,18 @@ class BoxList(StrictModel):
 
 
 VolumeFile = Annotated[VoxelGrid | BoxList, Field(discriminator="kind")]
+
+
+class _FastVoxelGrid(VoxelGrid):
+    """:class:`VoxelGrid` whose timelines are read together (the fast reader's model)."""
+
+    episodes: Annotated[list[str], Field(default_factory=list, max_length=MAX_VOXELS)]
+
+
+class _FastBoxList(BoxList):
+    """:class:`BoxList` whose timelines are read together (the fast reader's model)."""
+
+    episodes: Annotated[list[str], Field(default_factory=list, max_length=MAX_VOXELS)]
 
 
 class Occupancy:
@@ -201,10 +222,10 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
     _parse_timeline.cache_clear()  # shared by this file's validation and use only
 
     name = display if display is not None else str(path)
-    fast = _fast_data(path)
+    fast = fast_data(path)
     if fast is not None:
         try:
-            return _from_data(fast, name)
+            return _from_data(fast, name, fast=True)
         except VolumeFileError:
             pass  # the strict loader says where
     try:
@@ -214,39 +235,12 @@ def load_volumes(path: Path, display: str | None = None) -> Occupancy:
     return _from_data(data, name)
 
 
-class _Duplicate(Exception):
-    """A mapping repeats a key."""
+def _from_data(data: Any, name: str, fast: bool = False) -> Occupancy:
+    """Validate loaded data into occupancy (see :func:`load_volumes`).
 
-
-def _fast_data(path: Path) -> Any:
-    """The file's data read by libyaml, or None where the strict loader must decide."""
-    import yaml
-
-    base = getattr(yaml, "CSafeLoader", None)
-    if base is None:
-        return None
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeError):
-        return None
-    if any(mark in text for mark in ("&", "*", "<<", "!")):
-        return None  # anchors, aliases, merge keys, tags
-
-    class Unique(base):  # type: ignore[misc, valid-type]
-        def construct_mapping(self, node: Any, deep: bool = False) -> Any:
-            keys = [self.construct_object(key, deep=deep) for key, _ in node.value]
-            if len({repr(k) for k in keys}) != len(keys):
-                raise _Duplicate
-            return super().construct_mapping(node, deep)
-
-    try:
-        return yaml.load(text, Loader=Unique)
-    except (yaml.YAMLError, _Duplicate, ValueError, RecursionError):
-        return None
-
-
-def _from_data(data: Any, name: str) -> Occupancy:
-    """Validate loaded data into occupancy (see :func:`load_volumes`)."""
+    ``fast``: the timelines are read all at once in the form ``paci hov build`` writes; any
+    other form, or any problem, raises without locating it (the strict loader then does).
+    """
     from pydantic import TypeAdapter
 
     from paci_cli.formats.diagnose import diagnostics_from_validation
@@ -255,8 +249,14 @@ def _from_data(data: Any, name: str) -> Occupancy:
         raise VolumeFileError(
             name, [Diagnostic(name, 1, 1, "not-a-mapping", "an occupancy file is a mapping")]
         )
-    chosen: dict[object, type[VoxelGrid] | type[BoxList]] = {"voxels": VoxelGrid, "boxes": BoxList}
+    chosen: dict[object, type[VoxelGrid] | type[BoxList]] = (
+        {"voxels": _FastVoxelGrid, "boxes": _FastBoxList}
+        if fast
+        else {"voxels": VoxelGrid, "boxes": BoxList}
+    )
     kind = data.get("kind")
+    if fast and not (isinstance(kind, str) and kind in chosen):
+        raise VolumeFileError(name, [])
     try:
         # the model of its kind directly: errors then locate without the union's tag in between
         model = (
@@ -269,6 +269,9 @@ def _from_data(data: Any, name: str) -> Occupancy:
 
         root: type[BaseModel] = BoxList if data.get("kind") == "boxes" else VoxelGrid
         raise VolumeFileError(name, diagnostics_from_validation(exc, data, name, root)) from None
+    episodes = plain_episodes(model.episodes) if fast else _episodes(model.episodes)
+    if episodes is None:
+        raise VolumeFileError(name, [])
     if isinstance(model, VoxelGrid):
         entries = np.array(model.voxels, dtype=float).reshape(-1, 5)
         lows = np.array(model.origin) + entries[:, :3] * model.voxel
@@ -280,7 +283,7 @@ def _from_data(data: Any, name: str) -> Occupancy:
             entries[:, 3],
             entries[:, 4],
             model.thresholds,
-            _episodes(model.episodes),
+            episodes,
             model.traces,
             None if window is None else window[1] - window[0],
             model.voxel,
@@ -312,7 +315,7 @@ def _from_data(data: Any, name: str) -> Occupancy:
             np.array([b.probability for b in model.boxes]),
             np.array([b.dwell for b in model.boxes]),
             model.thresholds,
-            _episodes(model.episodes),
+            episodes,
             model.traces,
             timed=bool(model.episodes),
         )

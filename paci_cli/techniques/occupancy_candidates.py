@@ -17,11 +17,12 @@ import numpy as np
 from paci_cli.human.occupancy import Occupancy, VolumeFileError, load_volumes
 from paci_cli.kin import planning_fast
 from paci_cli.kin.collision import CollisionWorld, ObstacleShape
+from paci_cli.kin.pair_pruning import switch_off_unreachable
 from paci_cli.kin.robot import FloatArray, RobotModel
 from paci_cli.plan.model import CandidateRef, TrajectoryRef
 from paci_cli.techniques.contract import PlannedSegment, SegmentFailed, SegmentJob
 from paci_cli.techniques.occupancy_prediction import Prediction, Reaction, cell_distances, predict
-from paci_cli.techniques.services import finish, free_path
+from paci_cli.techniques.services import finish, free_path, padded_world
 
 CLEARANCE = 0.03
 """Planned candidates keep this much more than t from the cells' boxes [m]: the operator's body
@@ -153,6 +154,7 @@ def plan_with_volumes(spec: Any, job: SegmentJob) -> PlannedSegment:
             continue
         job.world = world
         try:
+            switch_off_unreachable(padded_world(world))  # the planner's many checks
             path = free_path(job, job.start, goal, ("goal",), planning_fast.plan_joint_path)
             planned = finish(job, path, ("goal",))
         except SegmentFailed as exc:

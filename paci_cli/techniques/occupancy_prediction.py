@@ -15,52 +15,21 @@ no random draw, bounded by the traces' length.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from paci_cli.kin.robot import FloatArray, RobotModel
+from paci_cli.techniques.occupancy_replay import EVERY as EVERY
+from paci_cli.techniques.occupancy_replay import RESUME_HYSTERESIS as RESUME_HYSTERESIS
+from paci_cli.techniques.occupancy_replay import NearestCells, replay
+from paci_cli.techniques.occupancy_replay import Reaction as Reaction
 
 if TYPE_CHECKING:
-    from paci_cli.behaviors.base import Cost
     from paci_cli.human.occupancy import Occupancy
 
-RESUME_HYSTERESIS = 0.02
-"""Stop and go resumes beyond t plus this [m] (``controllers/stop_and_go.py``)."""
-RESUME_DWELL = 0.2
-"""... held this long [s]."""
-SWITCH_DWELL = 0.3
-"""A controller stays active at least this long [s] (``run/segment.py``)."""
-SWITCH_MARGIN = 0.02
-"""A challenger must be cheaper by this fraction (plus 0.01) to take over."""
-MIN_DISTANCE = 1e-3
-"""Distances below this [m] count as this in the costs."""
-DETOUR_CONTROLLERS = ("reconnect", "replan")
-"""Controllers that take the robot around the operator."""
-EVERY = 5
-"""Distances are computed on every fifth trajectory sample (0.05 s at the default step)."""
-
-
-@dataclass(frozen=True)
-class Reaction:
-    """How the online module reacts on this segment.
-
-    Attributes:
-        reaction: t [m]; the robot stops when the operator is this close.
-        costs: the behaviour's cost table (controller -> coefficients).
-        sensor_period: time between sensor samples [s].
-        control_step: the control cycle [s].
-        detour_extra: what going around costs beyond the remaining nominal path [s].
-        margin: how far the operator's body reaches beyond the centres of its cells [m].
-    """
-
-    reaction: float
-    costs: dict[str, Cost]
-    sensor_period: float = 0.2
-    control_step: float = 0.01
-    detour_extra: float = 0.0
-    margin: float = 0.02
+BOUND_RUN = 8
+"""Cells far from the motion are found from boxes around each shape over this many samples."""
 
 
 class Prediction(NamedTuple):
@@ -114,7 +83,8 @@ def cell_distances(
     """Distance [m] from the robot's surface at each configuration to each cell centre.
 
     Shape (len(q), len(centres)); the robot's shapes as capsules (others by their bounding
-    sphere). Cells farther than ``within`` [m] from the box around the whole motion are +inf.
+    sphere). Cells farther than ``within`` [m] from the robot at every configuration may be
+    +inf (those seen far from boxes around the shapes' motion are; the others are exact).
     """
     import pinocchio as pin
 
@@ -140,6 +110,8 @@ def cell_distances(
     close = np.all(
         (centres >= points.min(axis=0) - reach) & (centres <= points.max(axis=0) + reach), axis=1
     )
+    if close.any() and math.isfinite(within):
+        close[close] = _may_come_within(starts, ends, radii, centres[close], within)
     if not close.any():
         return out
     centres = centres[close]
@@ -155,16 +127,24 @@ def cell_distances(
     return out
 
 
-def _occupied_at(
-    episodes: np.ndarray, cells: np.ndarray, trace: int, times: np.ndarray
+def _may_come_within(
+    starts: np.ndarray, ends: np.ndarray, radii: np.ndarray, centres: np.ndarray, within: float
 ) -> np.ndarray:
-    """Boolean (len(times), len(cells)): which of ``cells`` trace ``trace`` occupies when."""
-    column = {int(c): n for n, c in enumerate(cells)}
-    out = np.zeros((len(times), len(cells)), dtype=bool)
-    mine = episodes[(episodes[:, 1] == trace) & np.isin(episodes[:, 0], cells)]
-    for cell, _, start, end in mine:
-        out[:, column[int(cell)]] |= (times >= start - 1e-9) & (times < end - 1e-9)
-    return out
+    """Per centre: False where it is farther than ``within`` [m] from every shape at every sample.
+
+    A lower bound of the distance: from the centre to the box around each shape's axis over a
+    run of :data:`BOUND_RUN` samples, less the shape's radius (with a micrometre of slack, so
+    that rounding never drops a cell the exact distance would keep).
+    """
+    lows, highs = np.minimum(starts, ends), np.maximum(starts, ends)  # (N, M, 3)
+    runs = np.arange(0, len(starts), BOUND_RUN)
+    lows = np.minimum.reduceat(lows, runs, axis=0)  # (R, M, 3)
+    highs = np.maximum.reduceat(highs, runs, axis=0)
+    c = centres[:, None, None, :]  # (V, 1, 1, 3)
+    gap = np.maximum(np.maximum(lows - c, c - highs), 0.0)  # (V, R, M, 3)
+    bound = np.sqrt(np.einsum("vrmi,vrmi->vrm", gap, gap)) - radii
+    keep: np.ndarray = bound.min(axis=(1, 2)) <= within + 1e-6
+    return keep
 
 
 def _rate_limits(trajectory_qd: FloatArray, acceleration_limits: FloatArray) -> np.ndarray:
@@ -213,8 +193,9 @@ def predict(
     seen_swept = episodes[np.isin(episodes[:, 0], swept), 1]
     swept_hits = len(np.unique(seen_swept))
     mine = episodes[np.isin(episodes[:, 0], relevant)]
+    nearest = NearestCells(distances[:, relevant])
     for trace in range(traces):
-        total, at_rest, around = _replay(
+        total, at_rest, around = replay(
             mine,
             occupancy.horizon,
             relevant,
@@ -225,6 +206,7 @@ def predict(
             step,
             trace,
             reaction,
+            nearest,
         )
         times.append(round(total, 4))
         stops.append(at_rest)
@@ -262,120 +244,3 @@ def _marginal(
         round(pi, 6),
         (),
     )
-
-
-def _cost(cost: Cost, inverse: float, delay: float) -> float:
-    """Paper Eq. 1: base + dist / distance + delay coefficient x delay."""
-    return cost.base + cost.dist * inverse + cost.delay * delay
-
-
-def _waiting(
-    stop_cost: Cost | None, around: list[Cost], d: float, delay: float, active: float, dt: float
-) -> int | None:
-    """Cycles at rest before a detour controller takes over; None: no closed form here.
-
-    Stop and go's cost grows with the delay while the robot waits; the detours' costs (without
-    a delay term) stay. The first cycle whose stop-and-go cost exceeds the cheapest detour's by
-    the switching margin is the switch (after the minimum active time).
-    """
-    if stop_cost is None or not around:
-        return 1 << 30
-    if stop_cost.delay <= 0 or any(c.delay != 0 for c in around):
-        return None
-    inverse = 0.0 if math.isinf(d) else 1.0 / max(d, MIN_DISTANCE)
-    best = min(_cost(c, inverse, 0.0) for c in around)
-    fixed = stop_cost.base + stop_cost.dist * inverse
-    if fixed + stop_cost.delay * delay <= 0:
-        return None
-    need = ((best + 0.01) / (1.0 - SWITCH_MARGIN) - fixed) / stop_cost.delay
-    cycles = max(0, math.floor((need - delay) / dt + 1e-9) + 1)
-    dwell = max(0, math.ceil((SWITCH_DWELL - active) / dt - 1e-9))
-    return max(cycles, dwell)
-
-
-def _replay(
-    episodes: np.ndarray,
-    horizon: float | None,
-    cells: np.ndarray,
-    distances: np.ndarray,
-    picks: np.ndarray,
-    limits: np.ndarray,
-    nominal: float,
-    step: float,
-    trace: int,
-    reaction: Reaction,
-) -> tuple[float, float, bool]:
-    """One trace: (segment time, time at rest held by the operator, went around) [s]."""
-    dt = reaction.control_step
-    period = reaction.sensor_period
-    last_tick = math.inf if horizon is None else horizon
-    budget = int(10 * nominal / dt) + int(60.0 / dt)  # the run's own time bound
-    ticks = np.arange(0.0, budget * dt + period, period)
-    seen = _occupied_at(episodes, cells, trace, np.minimum(ticks, last_tick))
-    if not seen.any():
-        return nominal, 0.0, False
-    # runs of ticks that sense the same cells; per run, the distance at every path sample to
-    # its nearest occupied cell
-    changes = np.r_[0, np.nonzero(np.any(seen[1:] != seen[:-1], axis=1))[0] + 1]
-    nearest = [
-        (distances[:, row].min(axis=1) if row.any() else np.full(len(picks), np.inf)).tolist()
-        for row in seen[changes]
-    ]
-    tick_rows = (np.searchsorted(changes, np.arange(len(seen)), side="right") - 1).tolist()
-    rate_limits = limits.tolist()
-    table = reaction.costs
-    stop_cost = table.get("stop_and_go")
-    around = [table[name] for name in DETOUR_CONTROLLERS if name in table]
-    s = tau = at_rest = delay = 0.0
-    sigma, blocked, clear_since, since = 1.0, False, -1.0, 0.0
-    last_sample, last_tick_row = len(picks) - 1, len(tick_rows) - 1
-    stop_at, resume_beyond = reaction.reaction, reaction.reaction + RESUME_HYSTERESIS
-    per_sample, per_pick, per_tick = 1.0 / step, 1.0 / (step * EVERY), 1.0 / period
-    end = nominal - 1e-9
-    for _ in range(budget):
-        if s >= end:
-            return tau, at_rest, False
-        here = int(s * per_sample + 0.5)
-        sample = int(s * per_pick + 0.5)
-        sample = sample if sample < last_sample else last_sample
-        tick = int(tau * per_tick + 1e-9)
-        d = nearest[tick_rows[tick if tick < last_tick_row else last_tick_row]][sample]
-        if blocked and sigma <= 0.0 and d <= resume_beyond:
-            # at rest and held until the next sensor sample: jump there (or to the switch)
-            wait = _waiting(stop_cost, around, d, delay, tau - since, dt)
-            n = max(1, math.ceil(((tick + 1) * period - tau) / dt - 1e-9))
-            if wait is not None and wait < n:
-                tau, at_rest = tau + wait * dt, at_rest + wait * dt
-                return tau + (nominal - s) + reaction.detour_extra, at_rest, True
-            if wait is not None or not around:
-                tau, at_rest, delay = tau + n * dt, at_rest + n * dt, delay + n * dt
-                continue
-        if blocked and stop_cost is not None and around and tau - since >= SWITCH_DWELL:
-            inverse = 0.0 if math.isinf(d) else 1.0 / max(d, MIN_DISTANCE)
-            current = _cost(stop_cost, inverse, delay)
-            best = min(_cost(c, inverse, delay) for c in around)
-            if best < current - (SWITCH_MARGIN * abs(current) + 0.01):
-                # stop (if still moving), plan, go around: the rest of the path plus the extra
-                stopping = sigma / rate_limits[here]
-                return tau + stopping + (nominal - s) + reaction.detour_extra, at_rest, True
-        if d <= stop_at:
-            blocked, clear_since = True, -1.0
-        elif blocked:
-            if d > resume_beyond:
-                if clear_since < 0:
-                    clear_since = tau
-                if tau - clear_since >= RESUME_DWELL:
-                    blocked = False
-            else:
-                clear_since = -1.0
-        change = rate_limits[here] * dt
-        if blocked:
-            sigma = sigma - change if sigma > change else 0.0
-            if sigma <= 0.0:
-                at_rest += dt
-                delay += dt
-        elif sigma < 1.0:
-            sigma = sigma + change if sigma + change < 1.0 else 1.0
-        s += sigma * dt
-        tau += dt
-    return tau, at_rest, False
