@@ -15,7 +15,6 @@ from typing import Any
 import numpy as np
 
 from paci_cli.human.occupancy import Occupancy, VolumeFileError, load_volumes
-from paci_cli.kin import planning_fast
 from paci_cli.kin.collision import CollisionWorld, ObstacleShape
 from paci_cli.kin.pair_pruning import switch_off_unreachable
 from paci_cli.kin.robot import FloatArray, RobotModel
@@ -155,7 +154,7 @@ def plan_with_volumes(spec: Any, job: SegmentJob) -> PlannedSegment:
         job.world = world
         try:
             switch_off_unreachable(padded_world(world))  # the planner's many checks
-            path = free_path(job, job.start, goal, ("goal",), planning_fast.plan_joint_path)
+            path = free_path(job, job.start, goal, ("goal",))
             planned = finish(job, path, ("goal",))
         except SegmentFailed as exc:
             planned_by_level.append((level, None, f"no path: {exc.message}", None))

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import time
 import weakref
-from collections.abc import Callable
 
 import numpy as np
 
@@ -13,7 +12,6 @@ from paci_cli.kin.collision import CollisionWorld
 from paci_cli.kin.planning import (
     PLANNING_MARGIN,
     NoPathFound,
-    PathResult,
     PlannerGuardExceeded,
     PlannerOptions,
     densify,
@@ -48,24 +46,17 @@ def padded_world(world: CollisionWorld) -> CollisionWorld:
     return padded
 
 
-def free_path(
-    job: SegmentJob,
-    start: FloatArray,
-    goal: FloatArray,
-    loc: Loc,
-    planner: Callable[..., PathResult] = plan_joint_path,
-) -> FloatArray:
+def free_path(job: SegmentJob, start: FloatArray, goal: FloatArray, loc: Loc) -> FloatArray:
     """A collision-free joint path start → goal (straight if possible, else the planner).
 
     Motions keep a clearance margin from obstacles (see :func:`kin.planning.padded_check`).
-    ``planner``: :func:`kin.planning.plan_joint_path` or a function giving the same result.
     """
     options = PlannerOptions(
         planner=job.planner, budget=job.planning_budget, guard=job.planning_time, seed=job.seed
     )
     check = padded_check(job.world, start, goal, padded_world(job.world))
     try:
-        result = planner(check, start, goal, job.robot.lower, job.robot.upper, options)
+        result = plan_joint_path(check, start, goal, job.robot.lower, job.robot.upper, options)
     except NoPathFound as exc:
         padded = padded_world(job.world)
         tight = [name for name, q in (("start", start), ("goal", goal)) if padded.in_collision(q)]
