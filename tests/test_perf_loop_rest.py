@@ -152,3 +152,23 @@ def test_a_held_robot_takes_the_short_way(tmp_path):
     rested, cycles = counts[True]
     assert cycles == counts[False][1]
     assert rested > cycles / 2  # held for most of the 15 s
+
+
+def test_a_promise_holds_only_for_the_update_it_was_written_for():
+    """A plugin that subclasses a controller with its own ``update`` is always updated."""
+    from types import SimpleNamespace
+
+    from paci_cli.controllers.base import Situation
+    from paci_cli.controllers.stop_and_go import StopAndGo
+
+    class Cautious(StopAndGo):
+        def update(self, situation: Situation) -> float:
+            return 0.0
+
+    segment = SimpleNamespace(distances=SimpleNamespace(reaction=0.1))
+    held = Situation(1.0, 0.05, 0.5, True)
+    for cls, promised in ((StopAndGo, True), (Cautious, False)):
+        controller = cls(segment)  # type: ignore[arg-type]
+        controller.initialise(0.0)
+        controller.blocked = True
+        assert controller.resting(held) is promised

@@ -73,7 +73,8 @@ def create_backend(kind: str, options: Mapping[str, str], context: BackendContex
         BackendError: unknown backend (with a did-you-mean), unknown option, a bad value, or
             an object that does not satisfy :class:`RobotBackend`.
     """
-    discover()
+    if kind not in BACKENDS:  # built-in or found before: no entry point scan (~3 ms a run)
+        discover()
 
     def problem(message: str, hint: str | None = None) -> BackendError:
         return BackendError(message, [Diagnostic("--backend", 0, 0, "run-option", message, hint)])

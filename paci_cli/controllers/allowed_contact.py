@@ -24,7 +24,7 @@ class AllowedContact(Controller):
 
     def resting(self, situation: Situation) -> bool:
         """Always: the robot stays still."""
-        return True
+        return self._updates_as(AllowedContact)
 
     def terminate(self, now: float) -> None:
         """Safety checks are restored."""

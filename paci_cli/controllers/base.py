@@ -101,9 +101,14 @@ class Controller:
 
         The segment then keeps a robot at rest without calling :meth:`update` (the same
         outcome, cheaper). The default promises nothing: a controller that does not override
-        this is always updated.
+        this is always updated, and a promise holds only for the ``update`` it was written
+        for (see :meth:`_updates_as`): a subclass with its own ``update`` is updated.
         """
         return False
+
+    def _updates_as(self, cls: type[Controller]) -> bool:
+        """True when this controller's ``update`` is ``cls``'s (its promise then holds)."""
+        return type(self).update is cls.update
 
     def terminate(self, now: float) -> None:
         """Called when another controller takes over (or the segment ends)."""

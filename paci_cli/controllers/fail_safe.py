@@ -20,4 +20,4 @@ class FailSafe(Controller):
 
     def resting(self, situation: Situation) -> bool:
         """Always: nothing moves."""
-        return True
+        return self._updates_as(FailSafe)

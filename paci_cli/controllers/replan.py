@@ -89,7 +89,7 @@ class Replan(Controller):
 
     def resting(self, situation: Situation) -> bool:
         """Stopped and neither finishing an attempt nor posing a new problem this cycle."""
-        if self.state == "following" or not self.blocked:
+        if self.state == "following" or not self.blocked or not self._updates_as(Replan):
             return False
         if self.state == "planning":
             attempt = self.pending

@@ -45,7 +45,7 @@ class StopAndGo(Controller):
 
     def resting(self, situation: Situation) -> bool:
         """Held for an obstacle, and this cycle neither starts nor ends the resume dwell."""
-        if not self.blocked:
+        if not self.blocked or not self._updates_as(StopAndGo):
             return False
         threshold = self.threshold()
         if situation.distance > threshold + RESUME_HYSTERESIS:

@@ -130,7 +130,7 @@ class RunRecorder:
         self.flush_every = flush_every
         self.cycles = 0
         self._rows: list[_Row] = []
-        self._samples: list[tuple[float, tuple[str, ...], list[list[float]]]] = []
+        self._samples: list[tuple[float, tuple[str, ...], Any]] = []
         self._heads: dict[tuple[tuple[str, ...], bool], tuple[str, tuple[str, ...]]] = {}
         self._tail = ",".join(["%.9f"] * len(joint_names)) + "\n"
         self._last_q: list[float] | None = None
@@ -210,17 +210,21 @@ class RunRecorder:
         return "".join(out)
 
     def sample(self, t: float, names: tuple[str, ...], capsules: Any) -> None:
-        """Record a new sensor sample as the robot saw it (noise included)."""
+        """Record a new sensor sample as the robot saw it (noise included).
+
+        The capsules are kept as they are (a reading's arrays are never changed after it is
+        made) and turned into numbers when the rows are formatted.
+        """
         if names:
-            values = np.hstack(
-                [capsules.starts, capsules.ends, np.asarray(capsules.radii).reshape(-1, 1)]
-            )
-            self._samples.append((t, names, values.tolist()))
+            self._samples.append((t, names, capsules))
 
     def _format_samples(self) -> str:
         """The buffered samples as sensed.csv text."""
         out = []
-        for t, names, rows in self._samples:
+        for t, names, capsules in self._samples:
+            rows = np.hstack(
+                [capsules.starts, capsules.ends, np.asarray(capsules.radii).reshape(-1, 1)]
+            ).tolist()
             stamp = f"{t:.3f},"
             for name, row in zip(names, rows, strict=True):
                 out.append(stamp + name + _SENSED % tuple(row))

@@ -250,17 +250,25 @@ class SegmentRun:
     def _evaluate(self, distance: float, delay: float) -> dict[str, float]:
         """Each controller's cost: paper Eq. 1 plus the failure penalty.
 
-        The arithmetic of :meth:`CostRef.evaluate` inlined: C_base + C_dist / d + C_delay · delay.
+        The arithmetic of :meth:`CostRef.evaluate` inlined: C_base + C_dist / d + C_delay · delay
+        (+ the penalty, ``1.0 * 0`` = +0.0 for a controller that never failed).
         """
-        inverse = 0.0 if math.isinf(distance) else 1.0 / max(distance, MIN_DISTANCE)
+        floor = MIN_DISTANCE if distance < MIN_DISTANCE else distance  # max(distance, MIN)
+        inverse = 0.0 if math.isinf(distance) else 1.0 / floor
         failures = self.failures
-        self.costs = {
-            name: base
-            + dist * inverse
-            + per_delay * delay
-            + FAILURE_PENALTY * failures.get(name, 0)
-            for name, base, dist, per_delay in self._table
-        }
+        if failures:
+            self.costs = {
+                name: base
+                + dist * inverse
+                + per_delay * delay
+                + FAILURE_PENALTY * failures.get(name, 0)
+                for name, base, dist, per_delay in self._table
+            }
+        else:
+            self.costs = {
+                name: base + dist * inverse + per_delay * delay + 0.0
+                for name, base, dist, per_delay in self._table
+            }
         return self.costs
 
     def enter_failsafe(self, t: float) -> None:
@@ -337,28 +345,31 @@ class SegmentRun:
         separation over the segment's prediction horizon [m], which the costs and the
         controllers then decide on (docs/prediction.md).
         """
+        stats = self.stats
         if predicted is None and self.follower.still and self.run.shortcut_rest:
             command = self._rest(t, dt, distance)
             if command is not None:
                 return command
-        self.stats.min_separation = min(self.stats.min_separation, distance)
+        if distance < stats.min_separation:  # min(stats.min_separation, distance)
+            stats.min_separation = distance
         sensed, distance = distance, (distance if predicted is None else predicted)
         self.sensed = sensed
-        self._evaluate(distance, self.stats.delay)
+        self._evaluate(distance, stats.delay)
         self._switch(t)
         controller = self.controllers[self.active_name]
         if controller.committed:  # a detour is checked against the human it was planned around
             distance = sensed
-        situation = Situation(t, distance, self.stats.delay, self.follower.stopped)
+        situation = Situation(t, distance, stats.delay, self.follower.stopped)
         target = controller.update(situation)
-        command = self.follower.step(dt, target)
-        at_rest = self.follower.stopped and not self.follower.done
+        follower = self.follower  # after the update: a detour adopted now is followed now
+        command = follower.step(dt, target)
+        at_rest = follower.stopped and not follower.done
         if at_rest and controller.blocked:
-            self.stats.delay += dt
-            self.stats.stopped_time += dt
+            stats.delay += dt
+            stats.stopped_time += dt
             if not self.obstacle_stopped:
                 self.obstacle_stopped = True
-                self.stats.stops += 1
+                stats.stops += 1
                 shown = None if math.isinf(sensed) else round(sensed, 4)
                 if predicted is None:
                     self.emit("stop", t, controller=self.active_name, distance=shown)
@@ -382,7 +393,8 @@ class SegmentRun:
         full step does again with the same values.
         """
         stats = self.stats
-        stats.min_separation = min(stats.min_separation, distance)
+        if distance < stats.min_separation:  # min(stats.min_separation, distance)
+            stats.min_separation = distance
         self.sensed = distance
         self._evaluate(distance, stats.delay)
         if self._challenger(t) is not None:
