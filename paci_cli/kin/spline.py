@@ -46,12 +46,15 @@ def _load_gtsv() -> Callable[..., Any]:
             spec = importlib.util.spec_from_file_location(_FLAPACK, path, loader=loader)
             if spec is None:
                 break
-            module = importlib.util.module_from_spec(spec)
-            loader.exec_module(module)
-            # not left registered: scipy.linalg binds its own copy when it is imported
-            if sys.modules.get(_FLAPACK) is module:
-                del sys.modules[_FLAPACK]
-            return module.dgtsv  # type: ignore[no-any-return]
+            try:
+                module = importlib.util.module_from_spec(spec)
+                loader.exec_module(module)
+                gtsv = module.dgtsv
+            except (ImportError, AttributeError):  # another scipy layout: the package itself
+                break
+            finally:  # not left registered: scipy.linalg binds its own copy when imported
+                sys.modules.pop(_FLAPACK, None)
+            return gtsv  # type: ignore[no-any-return]
     from scipy.linalg import lapack
 
     return lapack.dgtsv  # type: ignore[no-any-return]
