@@ -8,7 +8,10 @@ functions ``ndtr``/``ndtri`` of ``scipy.special`` and ``scipy.stats.quantile``'s
 interpolation), so it returns the same floats; tests/sweep/test_bootstrap.py compares them with
 scipy's own ``bootstrap`` bit for bit. The two normal functions come from scipy's compiled
 ``_ufuncs`` module, loaded without the ``scipy.special`` package's array-API layer (which
-would cost about 0.15 s); the real ``scipy.special`` exposes the same ufunc objects.
+would cost about 0.15 s); the real ``scipy.special`` exposes the same ufunc objects. While
+``_ufuncs`` loads (once, under a lock, only if ``scipy.special`` is not imported yet), a bare
+package object stands in for ``scipy.special`` in ``sys.modules``; the sweep computes its
+summary after its executors have stopped, so no other thread imports scipy meanwhile.
 """
 
 from __future__ import annotations
