@@ -7,6 +7,8 @@ sweep row — relies on these being exactly the answers of testing every pair in
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 from hypothesis import given, settings
@@ -84,3 +86,29 @@ def test_contacts_still_name_the_robot_link_first(edo):
     assert found, "the raised table cuts through the robot at home"
     assert all(c.second == "table" for c in found if "table" in (c.first, c.second))
     assert world.in_collision(edo.home)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    q=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6),
+    direction=st.lists(st.floats(-1.0, 1.0), min_size=6, max_size=6),
+    ulps=st.integers(-40, 40),
+)
+def test_the_endpoint_relief_decides_as_numpy_even_on_its_radius(q, direction, ulps):
+    from paci_cli.kin.planning import ENDPOINT_RELIEF, within_relief
+
+    p = np.array(q)
+    d = np.array(direction)
+    if not np.linalg.norm(d) > 1e-3:
+        d = np.ones(6)
+    # a point on the radius, moved by a few units of the last place either way
+    scale = np.nextafter(ENDPOINT_RELIEF, np.inf if ulps > 0 else -np.inf)
+    for _ in range(abs(ulps)):
+        scale = np.nextafter(scale, np.inf if ulps > 0 else -np.inf)
+    x = p + d / np.linalg.norm(d) * scale
+    reference = bool(np.linalg.norm(x - p) < ENDPOINT_RELIEF)
+    assert within_relief(x, p, math.dist(x.tolist(), p.tolist())) == reference
+    far = p + d * 3.0
+    assert within_relief(far, p, math.dist(far.tolist(), p.tolist())) == bool(
+        np.linalg.norm(far - p) < ENDPOINT_RELIEF
+    )

@@ -13,6 +13,10 @@ import pinocchio as pin
 
 from paci_cli.kin.robot import FloatArray, RobotModel
 
+_placements = pin.updateGeometryPlacements
+_collisions = pin.computeCollisions
+_pair_collides = pin.computeCollision
+
 
 @dataclass(frozen=True, slots=True)
 class ObstacleShape:
@@ -125,7 +129,8 @@ class CollisionWorld:
             self.set_gripper_width(gripper_width)
         self._broadphase: pin.BroadPhaseManager_NaiveCollisionManager | None = None
         self._search: list[int] = []  # pairs in the order a new witness is looked for
-        self._witness = -1  # the pair that collided last, tested first (-1: none yet)
+        self._witness = 0  # the pair that collided last (tested first when blocked is set)
+        self._blocked = False
         self._use_broadphase()
 
     def _use_broadphase(self) -> None:
@@ -178,31 +183,41 @@ class CollisionWorld:
         self.gripper_width = width
 
     def in_collision(self, q: FloatArray) -> bool:
-        """True when configuration ``q`` [rad] collides (stops at the first contact)."""
+        """True when configuration ``q`` [rad] collides (stops at the first contact).
+
+        After a blocked configuration, the pair that collided is tested first: near it, it
+        collides again, and one colliding pair is the answer of the whole test. After a free
+        one, the broad phase runs at once (free configurations come in runs too).
+        """
         broadphase = self._broadphase
-        if broadphase is not None:
-            # The pair that collided last is tested first: in a blocked region it collides
-            # again, and one colliding pair is the answer of the whole test.
-            geometry, data = self.geometry, self.geometry_data
-            pin.updateGeometryPlacements(self.model, self.data, geometry, data, q)
-            if self._witness >= 0 and pin.computeCollision(geometry, data, self._witness):
-                return True
-            broadphase.update(False)
-            if not pin.computeCollisions(broadphase, True):
-                return False
-            self._find_witness()
+        if broadphase is None:
+            return bool(
+                _collisions(self.model, self.data, self.geometry, self.geometry_data, q, True)
+            )
+        geometry, data = self.geometry, self.geometry_data
+        _placements(self.model, self.data, geometry, data, q)
+        blocked = self._blocked
+        if blocked and _pair_collides(geometry, data, self._witness):
             return True
-        return bool(
-            pin.computeCollisions(self.model, self.data, self.geometry, self.geometry_data, q, True)
-        )
+        broadphase.update(False)
+        if not _collisions(broadphase, True):
+            self._blocked = False
+            return False
+        if not blocked and _pair_collides(geometry, data, self._witness):
+            self._blocked = True
+        else:
+            self._find_witness()
+        return True
 
     def _find_witness(self) -> None:
         """Remember a colliding pair of the configuration just placed (obstacle pairs first)."""
         geometry, data = self.geometry, self.geometry_data
         for k in self._search:
-            if pin.computeCollision(geometry, data, k):
+            if _pair_collides(geometry, data, k):
                 self._witness = k
+                self._blocked = True
                 return
+        self._blocked = False  # not reached: the broad phase found a colliding pair
 
     def contacts(self, q: FloatArray) -> list[Contact]:
         """Every colliding pair at configuration ``q`` [rad], by link and obstacle names."""

@@ -124,6 +124,18 @@ class _Counter:
         self.calls += 1
         return self.free(q)
 
+    def all_free(self, points: FloatArray) -> bool:
+        """Each point in order up to the first blocked one, counted (one call per point)."""
+        free = self.free
+        n = 0
+        for q in points:
+            n += 1
+            if not free(q):
+                self.calls += n
+                return False
+        self.calls += n
+        return True
+
 
 def path_length(path: FloatArray) -> float:
     """Joint-space length of a polyline [rad]."""
@@ -139,6 +151,8 @@ def motion_free(check: StateCheck, a: FloatArray, b: FloatArray, resolution: flo
     delta = b - a
     steps = max(1, math.ceil(float(np.max(np.abs(delta))) / resolution))
     points = a + delta * (np.arange(1, steps + 1) / steps)[:, None]
+    if isinstance(check, _Counter):
+        return check.all_free(points)
     return all(map(check, points))  # lazily, in order: stops at the first blocked point
 
 
@@ -233,16 +247,40 @@ def padded_check(
 
         return clear
 
+    points = [(p, p.tolist()) for p in tight]
+    exact_collides = world.in_collision
+
     def free(q: FloatArray) -> bool:
         if not padded_collides(q):
             return True
-        for p in tight:
-            d = q - p
-            if math.sqrt(float(d.dot(d))) < ENDPOINT_RELIEF:  # np.linalg.norm's arithmetic
-                return not world.in_collision(q)
+        values = q.tolist()
+        for p, p_values in points:
+            if within_relief(q, p, math.dist(values, p_values)):
+                return not exact_collides(q)
         return False
 
     return free
+
+
+_RELIEF_LOW = ENDPOINT_RELIEF * (1.0 - 1e-12)
+_RELIEF_HIGH = ENDPOINT_RELIEF * (1.0 + 1e-12)
+
+
+def within_relief(q: FloatArray, p: FloatArray, estimate: float) -> bool:
+    """True when ``q`` is closer than :data:`ENDPOINT_RELIEF` to ``p`` [rad], as numpy says.
+
+    The answer is numpy's ``sqrt(d.dot(d)) < ENDPOINT_RELIEF`` (``np.linalg.norm``'s
+    arithmetic) for ``d = q - p``. ``estimate`` is the same distance computed otherwise
+    (``math.dist``, five times cheaper); both are within a few units of the last place of the
+    true norm of the same ``d``, so an estimate farther than 1e-12 (relative) from the radius
+    decides alike, and only the rest is computed numpy's way.
+    """
+    if estimate < _RELIEF_LOW:
+        return True
+    if estimate > _RELIEF_HIGH:
+        return False
+    d = q - p
+    return math.sqrt(float(d.dot(d))) < ENDPOINT_RELIEF
 
 
 def _ompl_plan(
@@ -270,10 +308,13 @@ def _ompl_plan(
     setup = og.SimpleSetup(space)
     buffer = np.empty(dof)
 
+    free = check.free
+
     def valid(state: object) -> bool:
         for i in range(dof):
             buffer[i] = state[i]  # type: ignore[index]
-        return check(buffer)
+        check.calls += 1
+        return free(buffer)
 
     setup.setStateValidityChecker(valid)
     info = setup.getSpaceInformation()
