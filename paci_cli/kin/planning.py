@@ -149,7 +149,8 @@ def motion_free(check: StateCheck, a: FloatArray, b: FloatArray, resolution: flo
     checked in order from ``a``'s end, up to the first blocked one.
     """
     delta = b - a
-    steps = max(1, math.ceil(float(np.max(np.abs(delta))) / resolution))
+    largest = max(map(abs, delta.tolist()))  # = float(np.max(np.abs(delta))), fewer steps
+    steps = max(1, math.ceil(largest / resolution))
     points = a + delta * (np.arange(1, steps + 1) / steps)[:, None]
     if isinstance(check, _Counter):
         return check.all_free(points)
