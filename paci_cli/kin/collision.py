@@ -129,7 +129,7 @@ class CollisionWorld:
             self.set_gripper_width(gripper_width)
         self._broadphase: pin.BroadPhaseManager_NaiveCollisionManager | None = None
         self._search: list[int] = []  # pairs in the order a new witness is looked for
-        self._witness = 0  # the pair that collided last (tested first when blocked is set)
+        self._witness = -1  # the pair that collided last (tested first when blocked is set)
         self._blocked = False
         self._use_broadphase()
 
@@ -203,7 +203,7 @@ class CollisionWorld:
         if not _collisions(broadphase, True):
             self._blocked = False
             return False
-        if not blocked and _pair_collides(geometry, data, self._witness):
+        if not blocked and self._witness >= 0 and _pair_collides(geometry, data, self._witness):
             self._blocked = True
         else:
             self._find_witness()
@@ -212,12 +212,19 @@ class CollisionWorld:
     def _find_witness(self) -> None:
         """Remember a colliding pair of the configuration just placed (obstacle pairs first)."""
         geometry, data = self.geometry, self.geometry_data
+        active = data.activeCollisionPairs
         for k in self._search:
-            if _pair_collides(geometry, data, k):
+            if active[k] and _pair_collides(geometry, data, k):
                 self._witness = k
                 self._blocked = True
                 return
         self._blocked = False  # not reached: the broad phase found a colliding pair
+
+    def switch_off_pair(self, index: int) -> None:
+        """Leave collision pair ``index`` out of every later check (it can never collide)."""
+        self.geometry_data.deactivateCollisionPair(index)
+        if self._witness == index:
+            self._witness, self._blocked = -1, False
 
     def contacts(self, q: FloatArray) -> list[Contact]:
         """Every colliding pair at configuration ``q`` [rad], by link and obstacle names."""

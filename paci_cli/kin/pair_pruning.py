@@ -76,13 +76,14 @@ def switch_off_unreachable(world: CollisionWorld) -> int:
     point = coal.Sphere(0.0)
     gaps: dict[tuple[int, int], float] = {}  # (obstacle, anchor joint) -> distance [m]
     off = 0
+    offset = world.robot_offset  # the world's robot shapes follow its obstacles
     for k, pair in enumerate(geometry.collisionPairs):
         mover, fixed = pair.first, pair.second
-        if mover not in reach:
+        if mover < offset:
             mover, fixed = fixed, mover
-        if mover not in reach or objects[fixed].parentJoint != 0:
+        if fixed >= offset or mover - offset not in reach:
             continue  # two robot shapes, a finger, or a shape on the base
-        anchor, radius = reach[mover]
+        anchor, radius = reach[mover - offset]
         gap = gaps.get((fixed, anchor))
         if gap is None:
             obstacle, origin = objects[fixed], model.jointPlacements[anchor]
@@ -96,6 +97,6 @@ def switch_off_unreachable(world: CollisionWorld) -> int:
                 result,
             )
         if gap - radius > requests[k].security_margin + SLACK:
-            data.deactivateCollisionPair(k)
+            world.switch_off_pair(k)
             off += 1
     return off
