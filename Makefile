@@ -80,6 +80,7 @@ unit: $(STAMP)
 ## `$(BIN)/python benchmarks/run.py --quick --only compile`
 BENCH_ARGS ?=
 bench: $(STAMP)
+	$(BIN)/python -m compileall -q paci_cli benchmarks
 	$(BIN)/python benchmarks/run.py --out benchmarks/results.json $(BENCH_ARGS)
 
 ## schemas: rewrite the committed JSON Schemas

@@ -6,57 +6,22 @@ but importing ``scipy.stats`` costs about 0.6 s of CPU, a large share of a sweep
 (resample indices from the same generator call, the jackknife acceleration, the normal
 functions ``ndtr``/``ndtri`` of ``scipy.special`` and ``scipy.stats.quantile``'s linear
 interpolation), so it returns the same floats; tests/sweep/test_bootstrap.py compares them with
-scipy's own ``bootstrap`` bit for bit. The two normal functions come from scipy's compiled
-``_ufuncs`` module, loaded without the ``scipy.special`` package's array-API layer (which
-would cost about 0.15 s); the real ``scipy.special`` exposes the same ufunc objects. While
-``_ufuncs`` loads (once, under a lock, only if ``scipy.special`` is not imported yet), a bare
-package object stands in for ``scipy.special`` in ``sys.modules``; the sweep computes its
-summary after its executors have stopped, so no other thread imports scipy meanwhile.
+scipy's own ``bootstrap`` bit for bit. The two normal functions are imported from
+``scipy.special`` (about 0.15 s, a quarter of ``scipy.stats``).
 """
 
 from __future__ import annotations
 
-import importlib
-import sys
-import threading
-import types
 from typing import Any
 
 import numpy as np
 
-_LOCK = threading.Lock()
-_NORMAL: list[tuple[Any, Any]] = []
-_SPECIAL = "scipy.special"
 
-
-def _load_normal() -> tuple[Any, Any]:
-    """``(ndtr, ndtri)``: scipy's ufuncs, from ``scipy.special._ufuncs`` when possible."""
-    if _SPECIAL not in sys.modules:
-        import scipy
-
-        package = types.ModuleType(_SPECIAL)  # stands in for the package while _ufuncs loads
-        package.__path__ = [f"{scipy.__path__[0]}/special"]
-        sys.modules[_SPECIAL] = package
-        try:
-            ufuncs = importlib.import_module(f"{_SPECIAL}._ufuncs")
-            return ufuncs.ndtr, ufuncs.ndtri
-        except ImportError:
-            pass
-        finally:  # the real package (and its submodules) import afresh when asked for
-            for name in [n for n in sys.modules if n == _SPECIAL or n.startswith(_SPECIAL + ".")]:
-                del sys.modules[name]
+def _normal() -> tuple[Any, Any]:
+    """The standard normal CDF and its inverse (``scipy.special.ndtr``, ``ndtri``)."""
     from scipy.special import ndtr, ndtri
 
     return ndtr, ndtri
-
-
-def _normal() -> tuple[Any, Any]:
-    """The standard normal CDF and its inverse (``scipy.special.ndtr``, ``ndtri``), loaded once."""
-    if not _NORMAL:
-        with _LOCK:
-            if not _NORMAL:
-                _NORMAL.append(_load_normal())
-    return _NORMAL[0]
 
 
 def _linear_quantiles(values: np.ndarray, p: np.ndarray) -> np.ndarray:

@@ -70,16 +70,12 @@ def test_degenerate_distributions_give_nan_as_scipy_does(data, resamples, seed):
     assert _same(ours, _scipy_interval(array, resamples, seed))
 
 
-def test_a_fresh_process_imports_neither_scipy_stats_nor_scipy_special():
+def test_a_fresh_process_summarises_without_importing_scipy_stats():
     code = """
         import json, sys
-        import numpy as np
         from paci_cli.sweep.stats import time_stats
         stats = time_stats([4.0, 4.2, 19.0, 7.5, 6.1, 5.5], 11)
-        loaded = sorted(m for m in ("scipy.stats", "scipy.special") if m in sys.modules)
-        from scipy.special import ndtr
-        from paci_cli.sweep.bootstrap import _normal
-        print(json.dumps({"loaded": loaded, "low": stats.low, "same": _normal()[0] is ndtr}))
+        print(json.dumps({"stats": "scipy.stats" in sys.modules, "low": stats.low}))
     """
     done = subprocess.run(
         [sys.executable, "-c", textwrap.dedent(code.rstrip())],
@@ -90,6 +86,5 @@ def test_a_fresh_process_imports_neither_scipy_stats_nor_scipy_special():
     )
     assert done.returncode == 0, done.stderr
     out = json.loads(done.stdout.strip().splitlines()[-1])
-    assert out["loaded"] == []
-    assert out["same"] is True  # the real scipy.special, imported later, has the same ufunc
+    assert out["stats"] is False
     assert 4.0 <= out["low"] <= 19.0
