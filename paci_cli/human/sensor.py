@@ -148,17 +148,37 @@ class EmulatedSensor:
         self._cached: SensorReading | None = None
         self._valid_from = math.inf
         self._valid_until = -math.inf
+        self.upcoming: SensorReading | None = None
+        """The sample after the one held, made ahead (``None`` until the first hold)."""
 
     def read(self, t: float) -> SensorReading:
-        """The latest sample available at ``t`` (capture at k / rate, available after latency)."""
+        """The latest sample available at ``t`` (capture at k / rate, available after latency).
+
+        While a sample is held, the first read of it again also makes the next sample ahead
+        (:attr:`upcoming`): a reading depends only on its sample number, so making it early
+        changes no number and spreads the work over the cycles of the hold.
+        """
         if self._valid_from <= t < self._valid_until and self._cached is not None:
-            return self._cached
+            cached = self._cached
+            if self.upcoming is None or self.upcoming.sample <= cached.sample:
+                self.upcoming = self._reading(cached.sample + 1)
+            return cached
         o = self.options
         k = math.floor((t - o.latency) * o.rate + 1e-9)
         if k < 0:
             return SensorReading(-1, 0.0, (), EMPTY, None)
         if self._cached is not None and self._cached.sample == k:
             return self._cached
+        upcoming = self.upcoming
+        reading = upcoming if upcoming is not None and upcoming.sample == k else self._reading(k)
+        self._cached = reading
+        self._valid_from = k / o.rate + o.latency - 1e-9 / o.rate
+        self._valid_until = (k + 1) / o.rate + o.latency - 1e-9 / o.rate
+        return reading
+
+    def _reading(self, k: int) -> SensorReading:
+        """Sample ``k`` (captured at k / rate) as the sensor gives it."""
+        o = self.options
         stamp = k / o.rate
         # the parts' rows as lists (bisect on floats is numpy's searchsorted, cheaper), once
         lists: tuple[object, list[tuple[str, list[float], Any, Any, Any]]] | None
@@ -200,8 +220,4 @@ class EmulatedSensor:
         else:  # + 0.0 as the noise-free draw always did (a -0.0 end is sensed as 0.0)
             start_array, end_array = np.array(starts) + 0.0, np.array(ends) + 0.0
         capsules = CapsuleSet(start_array, end_array, np.array(radii)) if names else EMPTY
-        reading = SensorReading(k, stamp, tuple(names), capsules, fault)
-        self._cached = reading
-        self._valid_from = k / o.rate + o.latency - 1e-9 / o.rate
-        self._valid_until = (k + 1) / o.rate + o.latency - 1e-9 / o.rate
-        return reading
+        return SensorReading(k, stamp, tuple(names), capsules, fault)

@@ -260,6 +260,11 @@ def _capsule_placement(start: FloatArray, end: FloatArray) -> tuple[pin.SE3, flo
     return pin.SE3(rotation, centre), length
 
 
+def _placement(capsules: CapsuleSet, k: int) -> tuple[pin.SE3, float, float]:
+    """(pose, length [m], radius [m]) of capsule ``k``."""
+    return (*_capsule_placement(capsules.starts[k], capsules.ends[k]), float(capsules.radii[k]))
+
+
 class DistanceQuery:
     """Minimum distance between the robot's moving geometry and a set of capsules.
 
@@ -279,6 +284,7 @@ class DistanceQuery:
         self._shapes: list[coal.Capsule] = []
         self._payload_pairs: list[int] = []
         self.carrying = False
+        self._prepared: tuple[CapsuleSet, list[tuple[pin.SE3, float, float]]] | None = None
 
     def _allocate(self, count: int) -> None:
         robot = self.robot
@@ -323,6 +329,19 @@ class DistanceQuery:
             else:
                 self.geometry_data.deactivateCollisionPair(k)
 
+    def prepare(self, capsules: CapsuleSet) -> None:
+        """Work out the placement of one more capsule a later :meth:`set_capsules` will place.
+
+        Only the arithmetic moves ahead (the same numbers, one capsule per call, so the work
+        spreads over cycles); nothing the distance uses changes.
+        """
+        prepared = self._prepared
+        if prepared is None or prepared[0] is not capsules:
+            prepared = self._prepared = (capsules, [])
+        done = prepared[1]
+        if len(done) < len(capsules.radii):
+            done.append(_placement(capsules, len(done)))
+
     def set_capsules(self, capsules: CapsuleSet) -> None:
         """Place the capsules the next :meth:`distance` calls measure against."""
         count = len(capsules.radii)
@@ -331,10 +350,11 @@ class DistanceQuery:
             return
         if count != self._slots:
             self._allocate(count)
+        prepared = self._prepared
+        done = prepared[1] if prepared is not None and prepared[0] is capsules else []
         objects = self.geometry.geometryObjects
-        starts, ends = capsules.starts, capsules.ends
-        for k, radius in enumerate(np.asarray(capsules.radii, dtype=float).tolist()):
-            placement, length = _capsule_placement(starts[k], ends[k])
+        for k in range(count):
+            placement, length, radius = done[k] if k < len(done) else _placement(capsules, k)
             shape = self._shapes[k]
             shape.radius = radius
             shape.halfLength = length / 2.0

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from paci_cli.backends.base import RobotBackend
@@ -69,6 +69,14 @@ class RunContext:
     events: list[dict[str, Any]] = field(default_factory=list)
     listeners: list[Any] = field(default_factory=list)
     """Observers with an ``event(record)`` method, told of every event as it happens."""
+    _budgets: dict[int, OnlinePlanning] = field(default_factory=dict, repr=False)
+
+    def online_with(self, budget: int) -> OnlinePlanning:
+        """The online planner's settings with ``budget`` validity checks, one object per budget."""
+        settings = self._budgets.get(budget)
+        if settings is None:
+            settings = self._budgets[budget] = replace(self.online_planning, budget=budget)
+        return settings
 
     def emit(self, kind: str, t: float, segment: str, **fields: Any) -> None:
         """Record an event: ``{time, segment, type, ...}``."""

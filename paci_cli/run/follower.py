@@ -27,6 +27,33 @@ BISECTIONS = 12
 """Halvings of the search for the admissible advance nearest the target (dt / 4096)."""
 
 
+_Differences = tuple[float, FloatArray, FloatArray]
+"""(dt [s], the samples' velocities v_k [rad/s], their accelerations [rad/s²]) at that dt."""
+
+_PREPARED: dict[int, tuple[Reference, list[list[float]], _Differences]] = {}
+
+
+def _differences(q: FloatArray, dt: float) -> _Differences:
+    """The finite differences of consecutive samples ``q`` at ``dt`` [s], vectorised."""
+    v = np.zeros_like(q)
+    v[1:] = (q[1:] - q[:-1]) / dt
+    a = np.zeros_like(q)
+    a[2:] = (v[2:] - v[1:-1]) / dt
+    return dt, v, a
+
+
+def prepare(reference: Reference, dt: float) -> None:
+    """Make the tables a :class:`Follower` of ``reference`` builds on first use, ahead.
+
+    The same numbers (the positions as Python floats, the finite differences at ``dt`` [s]),
+    made before the loop starts instead of in the cycles after a segment starts. The cache
+    keeps the reference alive beside its tables, so an id is never reused while it exists.
+    """
+    if len(_PREPARED) > 4096:
+        _PREPARED.clear()
+    _PREPARED[id(reference)] = (reference, reference.q.tolist(), _differences(reference.q, dt))
+
+
 class Command(NamedTuple):
     """One control cycle's joint command: q [rad], qd [rad/s], qdd [rad/s²].
 
@@ -74,9 +101,12 @@ class Follower:
         """Sample index whose position the last command holds (a full-speed step), else None."""
         self._row_velocity = False
         """True when the last command's velocity is also the samples' own difference there."""
-        self._differences: tuple[float, FloatArray, FloatArray] | None = None
+        self._differences: _Differences | None = None
         self._rows: list[list[float]] | None = None
         """The reference's positions as Python floats (for :meth:`_fits`), made on first use."""
+        prepared = _PREPARED.get(id(reference))
+        if prepared is not None and prepared[0] is reference:
+            _, self._rows, self._differences = prepared
         self._limit_list: list[float] = self.limits.tolist()
         self._last_lists: tuple[list[float], list[float], list[float]] = ([], [], [])
         self.still = False
@@ -246,12 +276,7 @@ class Follower:
         """
         differences = self._differences
         if differences is None or differences[0] != dt:
-            q_ = self._q
-            v = np.zeros_like(q_)
-            v[1:] = (q_[1:] - q_[:-1]) / dt
-            a = np.zeros_like(q_)
-            a[2:] = (v[2:] - v[1:-1]) / dt
-            differences = self._differences = (dt, v, a)
+            differences = self._differences = _differences(self._q, dt)
         _, velocities, accelerations = differences
         v = velocities[index]
         a = accelerations[index] if self._row_velocity else (v - previous.qd) / dt

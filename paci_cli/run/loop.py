@@ -11,6 +11,7 @@ the previous one has reported completion (paper §4).
 
 from __future__ import annotations
 
+import gc
 import math
 import time
 import traceback
@@ -32,22 +33,24 @@ from paci_cli.results.summary import (
     PlanRef,
     PredictionSummary,
     RunSummary,
-    SegmentSummary,
     Status,
 )
 from paci_cli.run.alarm import Alarm
 from paci_cli.run.context import RunContext
-from paci_cli.run.follower import Command
+from paci_cli.run.follower import Command, prepare
 from paci_cli.run.latency import LatencyModel
 from paci_cli.run.observers import LiveView, RecorderObserver, RunObserver
 from paci_cli.run.options import RunOptions
 from paci_cli.run.overrides import check_overrides, override_behavior
 from paci_cli.run.recorder import RunRecorder
 from paci_cli.run.replanning import PlanningGuardExceeded, warm_up
-from paci_cli.run.segment import SegmentRun
+from paci_cli.run.segment import SegmentRun, reference_of
 
 PAYLOAD_RADIUS = 0.026
 """Radius of the sphere that stands for a carried block [m] (a 30 mm cube's half-diagonal)."""
+
+GC_EVERY = 500
+"""Cycles between the loop's collections of young garbage (the recorder's flush period)."""
 
 
 @dataclass
@@ -116,6 +119,17 @@ class OnlineRun:
             options.max_time if options.max_time is not None else 10 * self.nominal + 60.0
         )
         self.query = DistanceQuery(robot, PAYLOAD_RADIUS)
+        # what a segment's start needs that does not depend on the run, made before the loop
+        self.behaviors = [
+            override_behavior(s.behavior, options.behaviors[s.id])
+            if s.id in options.behaviors
+            else s.behavior
+            for s in plan.segments
+        ]
+        self.settings = [resolve(b, options.prediction) for b in self.behaviors]
+        for ref, behavior in zip(plan.segments, self.behaviors, strict=True):
+            prepare(reference_of(ref), self.step)
+            self.context.online_with(options.planning_budget or behavior.replan_budget)
         # prediction (docs/prediction.md): the segments decide on the separation predicted
         settings = [resolve(s.behavior, options.prediction) for s in plan.segments]
         self.prediction = PredictedSeparation(self.query, sensor.noise, settings)
@@ -124,7 +138,8 @@ class OnlineRun:
         self.alarm = Alarm(backend)
         self.pending_confirms = sorted(confirms)
         self.first_estop = min(estops) if estops else math.inf
-        self.summaries: list[SegmentSummary] = []
+        self.ended: list[tuple[SegmentRun, float, float]] = []
+        """The segments that ended, each with its start and end [s]; summarised at the end."""
         self.failsafe_reason: str | None = None
         self.last_sample = -2
         self.k = 0
@@ -136,11 +151,9 @@ class OnlineRun:
     def start_segment(self, i: int, now: float, previous: Command | None) -> SegmentRun:
         """Start the plan's ``i``-th segment at ``now`` [s], the robot as last commanded."""
         ref = self.plan.segments[i]
-        behavior = ref.behavior
-        if ref.id in self.options.behaviors:
-            behavior = override_behavior(behavior, self.options.behaviors[ref.id])
+        behavior = self.behaviors[i]
         run = SegmentRun(self.context, ref, behavior, now, previous)
-        self.setting = resolve(behavior, self.options.prediction)
+        self.setting = self.settings[i]
         if self.failsafe_reason is not None:
             run.enter_failsafe(now)
         self.context.emit(
@@ -157,6 +170,7 @@ class OnlineRun:
     # -- the steps of a cycle ----------------------------------------------------------
     def sense(self, t: float) -> tuple[SensorReading, float]:
         """The latest sensor reading and the robot-human distance [m] at ``t``."""
+        ahead = getattr(self.sensor, "upcoming", None)  # a sample made ahead by an earlier read
         reading = self.sensor.read(t)
         self.context.reading = reading
         if reading.sample != self.last_sample:
@@ -165,6 +179,8 @@ class OnlineRun:
             self.prediction.observe(reading)
             for observer in self.observers:
                 observer.sample(t, reading)
+        elif ahead is not None and ahead.sample > reading.sample:
+            self.query.prepare(ahead.capsules)  # its placements, off the cycle that gets it
         q = self.backend.read_state()
         distance = self.query.distance(q)
         self.predicted = (
@@ -233,14 +249,14 @@ class OnlineRun:
         end = t + self.step
         if self.failsafe_reason is not None and current.follower.stopped:
             self.backend.stop()
-            self.summaries.append(current.summary(self.segment_start, end))
+            self.ended.append((current, self.segment_start, end))
             return "failsafe", self.failsafe_reason
         if current.done and self.backend.ready():  # the robot has completed the segment too
             current.finish(end)
             self.context.emit(
                 "segment_end", end, current.segment.id, duration=round(end - self.segment_start, 4)
             )
-            self.summaries.append(current.summary(self.segment_start, end))
+            self.ended.append((current, self.segment_start, end))  # summarised in finish()
             self.index += 1
             if self.index >= len(self.plan.segments):
                 return "completed", ""
@@ -271,9 +287,13 @@ class OnlineRun:
         ended: tuple[Status, str] | None = None
         live = getattr(self.sensor, "realtime", False)  # a live human source: wall clock too
         paced_from = time.perf_counter()  # pacing: cycle k starts at paced_from + k * step
+        collecting = gc.isenabled()
+        gc.disable()  # the garbage collector runs at set cycles, not wherever allocations add up
         try:
             while ended is None:
                 began = time.perf_counter()  # diagnostics and pacing only
+                if self.k % GC_EVERY == GC_EVERY - 1:
+                    gc.collect(0)  # the youngest generation, in the cycle the recorder flushes
                 ended = self.cycle(self.k * self.step)
                 cycle_times.append(time.perf_counter() - began)
                 self.k += 1
@@ -293,6 +313,9 @@ class OnlineRun:
             reason = f"internal error: {type(exc).__name__}: {exc}"
             self._failsafe_event(reason, traceback=traceback.format_exc())
             ended = "failsafe", reason
+        finally:
+            if collecting:
+                gc.enable()
         status, why = ended or ("failsafe", "internal error: the loop ended without a status")
         return self.finish(status, why)
 
@@ -306,10 +329,10 @@ class OnlineRun:
         """Write the summary; tell the observers; release the backend."""
         end_time = self.k * self.step
         current = self.current
-        if status != "completed" and (
-            not self.summaries or self.summaries[-1].id != current.segment.id
-        ):
-            self.summaries.append(current.summary(self.segment_start, end_time))
+        if status != "completed" and (not self.ended or self.ended[-1][0] is not current):
+            self.ended.append((current, self.segment_start, end_time))
+        # built here, off the control cycle: a segment's statistics no longer change once it ended
+        summaries = [run.summary(start, end) for run, start, end in self.ended]
         events = self.context.events
         attempts = [e for e in events if e["type"] in ("replan", "reconnect")]
         latency = self.options.online_planning.latency
@@ -327,7 +350,7 @@ class OnlineRun:
             behavior_overrides=dict(self.options.behaviors),
             confirm_after=self.options.confirm_after,
             sensor=_sensor_settings(self.sensor),
-            segments=self.summaries,
+            segments=summaries,
             planning=PlanningSummary(
                 attempts=len(attempts),
                 failed=sum(1 for e in attempts if not e["ok"]),

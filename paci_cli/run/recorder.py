@@ -1,7 +1,7 @@
 """The run directory: events.jsonl, telemetry.csv, sensed.csv and summary.json (DESIGN §5).
 
-Files grow in a hidden staging folder beside the run directory as the run goes: telemetry rows
-and sensor samples are buffered as numbers and formatted and written in bulk every
+Files grow in a hidden staging folder beside the run directory as the run goes: telemetry rows,
+sensor samples and events are buffered as numbers and formatted and written in bulk every
 ``flush_every`` cycles (formatting is most of a recorder's cost; off the control cycle it does
 not set its latency). When the run ends the summary is written there too, and the whole
 folder takes the place of the run directory with one rename (the previous run is renamed aside
@@ -131,15 +131,15 @@ class RunRecorder:
         self.cycles = 0
         self._rows: list[_Row] = []
         self._samples: list[tuple[float, tuple[str, ...], Any]] = []
+        self._events: list[dict[str, Any]] = []
         self._heads: dict[tuple[tuple[str, ...], bool], tuple[str, tuple[str, ...]]] = {}
         self._tail = ",".join(["%.9f"] * len(joint_names)) + "\n"
         self._last_q: list[float] | None = None
         self._last_q_text = ""
 
     def event(self, record: dict[str, Any]) -> None:
-        """Append one event (a JSON object per line)."""
-        clean = {k: _json_value(v) for k, v in record.items()}
-        self.events.write(json.dumps(clean, separators=(",", ":")) + "\n")
+        """Append one event (a JSON object per line; its fields are numbers and strings)."""
+        self._events.append({k: _json_value(v) for k, v in record.items()})  # text at flush
 
     def _head(self, costs: tuple[str, ...], separation_known: bool) -> tuple[str, tuple[str, ...]]:
         """The format of a row's columns before the joints, and the cost columns it fills."""
@@ -238,6 +238,10 @@ class RunRecorder:
             OutputError: the disk is full or the folder went away (a sentence, exit 1).
         """
         try:
+            self.events.write(
+                "".join(json.dumps(e, separators=(",", ":")) + "\n" for e in self._events)
+            )
+            self._events.clear()
             self.telemetry.write(self._format_rows())
             self.sensed.write(self._format_samples())
             self.telemetry.flush()

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -99,7 +98,7 @@ class SegmentRun:
         self.start_time = start_time
         self.distances: SafetyDistances = behavior.distances
         budget = run.planning_budget or behavior.replan_budget
-        self._online = dataclasses.replace(run.online_planning, budget=budget)
+        self._online = run.online_with(budget)
         self.original = reference_of(segment)
         self.follower = Follower(self.original, run.acceleration_limits, previous)
         self.velocity_limits = run.velocity_limits * segment.velocity_scale
