@@ -180,11 +180,15 @@ class EmulatedSensor:
         """Sample ``k`` (captured at k / rate) as the sensor gives it."""
         o = self.options
         stamp = k / o.rate
-        # the parts' rows as lists (bisect on floats is numpy's searchsorted, cheaper), once
+        # the parts' rows as Python lists, once (bisect on floats is numpy's searchsorted, and
+        # list items are cheaper to pick than numpy rows; np.array gives back the same doubles)
         lists: tuple[object, list[tuple[str, list[float], Any, Any, Any]]] | None
         lists = getattr(self, "_lists", None)
         if lists is None or lists[0] is not self._tracks:
-            rows = [(n, a.tolist(), b, c, d) for n, (a, b, c, d) in self._tracks.items()]
+            rows = [
+                (n, a.tolist(), b.tolist(), c.tolist(), d.tolist())
+                for n, (a, b, c, d) in self._tracks.items()
+            ]
             lists = self._lists = (self._tracks, rows)
         names: list[str] = []
         starts, ends, radii = [], [], []
