@@ -157,3 +157,11 @@ def test_a_run_leaves_the_garbage_collector_as_it_found_it(edo, tmp_path):
         assert not gc.isenabled()
     finally:
         gc.enable()
+
+
+def test_a_long_run_reaches_every_generation_of_the_collector():
+    from paci_cli.run.loop import _generation
+
+    reached = [_generation(n) for n in range(200)]
+    assert reached.count(2) == 2 and reached.count(1) == 18
+    assert all(g == 0 for n, g in enumerate(reached) if n % 10 != 9)

@@ -53,6 +53,16 @@ GC_EVERY = 500
 """Cycles between the loop's collections of young garbage (the recorder's flush period)."""
 
 
+def _generation(collection: int) -> int:
+    """The generation the loop's ``collection``-th collection reaches [-].
+
+    The collector is off inside the loop; every tenth collection also reaches the middle
+    generation and every hundredth all of them, so a long (live) run reclaims its cyclic
+    garbage too (at 100 Hz: every 50 s and every 8 min 20 s).
+    """
+    return 2 if collection % 100 == 99 else 1 if collection % 10 == 9 else 0
+
+
 @dataclass
 class RunResult:
     """The outcome: the summary (as written to summary.json), the events, and the context."""
@@ -292,8 +302,8 @@ class OnlineRun:
         try:
             while ended is None:
                 began = time.perf_counter()  # diagnostics and pacing only
-                if self.k % GC_EVERY == GC_EVERY - 1:
-                    gc.collect(0)  # the youngest generation, in the cycle the recorder flushes
+                if self.k % GC_EVERY == GC_EVERY - 1:  # in the cycle the recorder flushes:
+                    gc.collect(_generation(self.k // GC_EVERY))  # young; older ones now and then
                 ended = self.cycle(self.k * self.step)
                 cycle_times.append(time.perf_counter() - began)
                 self.k += 1
