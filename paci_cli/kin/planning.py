@@ -7,6 +7,7 @@ outlives the call (no "nanobind: leaked" reports at exit).
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Callable
@@ -142,6 +143,14 @@ def path_length(path: FloatArray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))) if len(path) > 1 else 0.0
 
 
+@functools.lru_cache(maxsize=1024)
+def _fractions(steps: int) -> FloatArray:
+    """``(np.arange(1, steps + 1) / steps)[:, None]``, read-only, kept per step count."""
+    fractions = (np.arange(1, steps + 1) / steps)[:, None]
+    fractions.flags.writeable = False
+    return fractions
+
+
 def motion_free(check: StateCheck, a: FloatArray, b: FloatArray, resolution: float) -> bool:
     """True when every configuration on the segment a→b, ``resolution`` apart, is free.
 
@@ -151,7 +160,8 @@ def motion_free(check: StateCheck, a: FloatArray, b: FloatArray, resolution: flo
     delta = b - a
     largest = max(map(abs, delta.tolist()))  # = float(np.max(np.abs(delta))), fewer steps
     steps = max(1, math.ceil(largest / resolution))
-    points = a + delta * (np.arange(1, steps + 1) / steps)[:, None]
+    points = delta * _fractions(steps)
+    points += a  # = a + delta * fractions (addition commutes, bit for bit)
     if isinstance(check, _Counter):
         return check.all_free(points)
     return all(map(check, points))  # lazily, in order: stops at the first blocked point

@@ -130,9 +130,12 @@ class _ConstAccelProfile:
         s = np.minimum(self.s[i] + self.sd[i] * tau + 0.5 * self.u[i] * tau * tau, self.s[-1])
         v = np.maximum(self.sd[i] + self.u[i] * tau, 0.0)
         u = self.u[i]
-        q = spline(s) if positions else None
-        q_s = spline(s, 1)
-        q_ss = spline(s, 2)
+        q: FloatArray | None
+        if positions:
+            q, q_s, q_ss = spline.orders(s, (0, 1, 2))
+        else:
+            q = None
+            q_s, q_ss = spline.orders(s, (1, 2))
         return q, q_s * v[:, None], q_ss * (v * v)[:, None] + q_s * u[:, None]
 
 

@@ -24,8 +24,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from paci_cli.kin.robot import FloatArray
+
+IntArray = npt.NDArray[np.intp]
 
 _FLAPACK = "scipy.linalg._flapack"
 _LOCK = threading.Lock()
@@ -179,18 +182,39 @@ class CubicPath:
         """
         c = self._coefficients[order]  # (terms, dof, intervals)
         xs = np.asarray(positions, dtype=np.float64).ravel()
-        interval = np.searchsorted(self._x, xs, side="right") - 1
-        np.clip(interval, 0, len(self._x) - 2, out=interval)
-        local = xs - self._x[interval]
-        terms = c.shape[0]
-        local_c = np.take(c, interval, axis=2)  # (terms, dof, m)
-        out = local_c[terms - 1] + 0.0  # 0.0 + c: as PPoly sums from 0 (a -0.0 becomes 0.0)
-        z = local
-        for k in range(1, terms):
-            if k > 1:
-                z = z * local
-            out += local_c[terms - 1 - k] * z
-        out = np.ascontiguousarray(out.T)
+        interval, powers = self._locate(xs, c.shape[0] - 1)
+        out = self._sum(c, interval, powers)
         if np.ndim(positions) == 0:
             return np.asarray(out[0])
         return out.reshape((*np.shape(positions), c.shape[1]))
+
+    def orders(self, positions: FloatArray, orders: tuple[int, ...]) -> list[FloatArray]:
+        """``[self(positions, o) for o in orders]`` for 1-d ``positions``, located once.
+
+        The same numbers as separate calls: each order sums the same powers of the same
+        local positions.
+        """
+        xs = np.asarray(positions, dtype=np.float64).ravel()
+        highest = max(self._coefficients[o].shape[0] for o in orders) - 1
+        interval, powers = self._locate(xs, highest)
+        return [self._sum(self._coefficients[o], interval, powers) for o in orders]
+
+    def _locate(self, xs: FloatArray, degree: int) -> tuple[IntArray, list[FloatArray]]:
+        """Interval of each position and its local position's powers 1..``degree``."""
+        interval = np.searchsorted(self._x, xs, side="right") - 1
+        np.clip(interval, 0, len(self._x) - 2, out=interval)
+        local = xs - self._x[interval]
+        powers = [local]
+        for _ in range(1, degree):
+            powers.append(powers[-1] * local)
+        return interval, powers
+
+    @staticmethod
+    def _sum(c: FloatArray, interval: IntArray, powers: list[FloatArray]) -> FloatArray:
+        """The local polynomials of coefficients ``c`` at the located positions, (m, dof)."""
+        terms = c.shape[0]
+        local_c = np.take(c, interval, axis=2)  # (terms, dof, m)
+        out = local_c[terms - 1] + 0.0  # 0.0 + c: as PPoly sums from 0 (a -0.0 becomes 0.0)
+        for k in range(1, terms):
+            out += local_c[terms - 1 - k] * powers[k - 1]
+        return np.ascontiguousarray(out.T)
