@@ -175,11 +175,12 @@ class Emulator:
                 self._brake()
             if self.arm.jog_ended(now):
                 self._set_state(p.CALIBRATED)
-            for kind, data in self.arm.step(now, dt):
+            acks = self.arm.step(now, dt)
+            self.joints = self.arm.joints  # where the arm is, before a client hears it is there
+            for kind, data in acks:
                 await self._ack(kind, data)
             if not self.arm.busy and self.state == p.MOVING:
                 self._set_state(p.CALIBRATED)
-            self.joints = self.arm.joints
             if self.keep_trace:
                 self.trace.append((now, list(self.joints)))
             flags = 0 if self.calibrated else UNCALIBRATED_FLAG
