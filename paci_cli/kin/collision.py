@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -314,6 +315,13 @@ class DistanceQuery:
                 if self.payload_radius > 0 and i == moving[-1]:
                     self._payload_pairs.append(len(self.geometry.collisionPairs) - 1)
         self.geometry_data = self.geometry.createData()
+        for request in self.geometry_data.distanceRequests:
+            # pinocchio starts GJK from the last query's result; from coal's default guess a
+            # distance depends on the poses alone (an EPA depth differed in its last digits)
+            request.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", DeprecationWarning)
+                request.enable_cached_gjk_guess = False
         self._base = base
         self._slots = count
         self.set_carrying(self.carrying)

@@ -59,3 +59,27 @@ def test_distance_is_negative_when_penetrating(edo):
     assert query.min_distance(np.zeros(6), capsules) < 0
     empty = CapsuleSet(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0))
     assert query.min_distance(np.zeros(6), empty) == float("inf")
+
+
+@pytest.mark.parametrize("carrying", [False, True])
+def test_a_distance_depends_on_the_poses_alone_not_on_earlier_queries(edo, carrying):
+    """After a motion, a distance equals a fresh query's at the same joints and capsules.
+
+    The gripper's boxes go through GJK; started from the last query's result (pinocchio's
+    default) the sixth digit depended on the motion before, so no distance could be reused.
+    """
+    for seed in range(100):
+        rng = np.random.default_rng(seed)
+        q0 = rng.uniform(-1.5, 1.5, 6)
+        q1 = q0 + rng.normal(0, 0.2, 6)
+        near_tool = edo.tool_pose(q1).translation + rng.uniform(-0.25, 0.25, (4, 3))
+        capsules = CapsuleSet(
+            near_tool, near_tool + rng.normal(0, 0.1, (4, 3)), rng.uniform(0.02, 0.05, 4)
+        )
+        moved, fresh = DistanceQuery(edo, 0.026), DistanceQuery(edo, 0.026)
+        for query in (moved, fresh):
+            query.set_carrying(carrying)
+            query.set_capsules(capsules)
+        motion = [q0 + s * (q1 - q0) for s in np.linspace(0.0, 1.0, 30)]
+        after_motion = [moved.distance(q) for q in motion][-1]
+        assert fresh.distance(motion[-1]) == after_motion, seed
