@@ -6,6 +6,7 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import coal
 import numpy as np
@@ -286,6 +287,9 @@ class DistanceQuery:
         self._payload_pairs: list[int] = []
         self.carrying = False
         self._prepared: tuple[CapsuleSet, list[tuple[pin.SE3, float, float]]] | None = None
+        self._last: tuple[Any, bytes, float] | None = None
+        """(dtype, bytes of q, distance [m]) of the last query since the capsules or the
+        payload last changed: the same joints give the same distance again, exactly."""
 
     def _allocate(self, count: int) -> None:
         robot = self.robot
@@ -324,10 +328,13 @@ class DistanceQuery:
                 request.enable_cached_gjk_guess = False
         self._base = base
         self._slots = count
+        self._last = None
         self.set_carrying(self.carrying)
 
     def set_carrying(self, carrying: bool) -> None:
         """Include (or not) the payload sphere in the distance."""
+        if carrying != self.carrying:
+            self._last = None
         self.carrying = carrying
         if self._slots < 0:
             return
@@ -354,6 +361,7 @@ class DistanceQuery:
         """Place the capsules the next :meth:`distance` calls measure against."""
         count = len(capsules.radii)
         self._count = count
+        self._last = None
         if count == 0:
             return
         if count != self._slots:
@@ -369,13 +377,25 @@ class DistanceQuery:
             objects[self._base + k].placement = placement
 
     def distance(self, q: FloatArray) -> float:
-        """Smallest signed distance [m] to the capsules set last; +inf with none."""
+        """Smallest signed distance [m] to the capsules set last; +inf with none.
+
+        A distance depends on the joints, the capsules and the payload alone (GJK starts from
+        coal's default guess), so the same joints (the same bytes) against unchanged capsules
+        and payload give the last value again without a query: a robot at rest between two
+        sensor samples costs one comparison.
+        """
         if self._count == 0:
             return float("inf")
+        key = q.tobytes()
+        last = self._last
+        if last is not None and last[1] == key and last[0] is q.dtype:
+            return last[2]
         best = pin.computeDistances(
             self.robot.model, self.data, self.geometry, self.geometry_data, q
         )
-        return float(self.geometry_data.distanceResults[best].min_distance)
+        distance = float(self.geometry_data.distanceResults[best].min_distance)
+        self._last = (q.dtype, key, distance)
+        return distance
 
     def min_distance(self, q: FloatArray, capsules: CapsuleSet) -> float:
         """Smallest signed distance [m] (negative: penetration); +inf with no capsules."""
