@@ -56,13 +56,19 @@ def test_a_sensor_read_every_cycle_gives_what_a_fresh_sensor_gives(
         assert _same(reading, EmulatedSensor(trace, options).read(t)), t
 
 
-def test_a_held_sample_has_the_next_one_made_ahead():
-    sensor = EmulatedSensor(load_trace(CASE3), SensorOptions(rate=5.0, noise=0.01, seed=3))
+@pytest.mark.parametrize("noise", [0.0, 0.01])
+def test_a_held_sample_has_the_next_one_made_ahead(noise):
+    sensor = EmulatedSensor(load_trace(CASE3), SensorOptions(rate=5.0, noise=noise, seed=3))
     first = sensor.read(1.0)
     assert sensor.upcoming is None  # a new sample costs its own cycle only
-    assert sensor.read(1.01) is first
+    steps = 0
+    while sensor.upcoming is None:  # one step per held read: generator parts, then the reading
+        assert sensor.read(1.01 + 0.001 * steps) is first
+        steps += 1
+    assert steps == (4 if noise else 1)
     upcoming = sensor.upcoming
-    assert upcoming is not None and upcoming.sample == first.sample + 1
+    assert upcoming.sample == first.sample + 1
+    assert _same(upcoming, EmulatedSensor(load_trace(CASE3), sensor.options).read(1.2))
     assert sensor.read(1.2) is upcoming  # the loop gets the very reading made ahead
 
 

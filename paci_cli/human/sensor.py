@@ -14,9 +14,6 @@ from paci_cli.kin.collision import CapsuleSet
 
 EMPTY = CapsuleSet(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0))
 
-NOISE_BLOCK = 32
-"""Sensor samples whose noise generators are made at once (32 samples: 6.4 s at 5 Hz)."""
-
 
 class SensorReading(NamedTuple):
     """What the robot knows of the human at one control cycle.
@@ -145,23 +142,35 @@ class EmulatedSensor:
         self.options = options or SensorOptions()
         self.noise = self.options.noise
         self._tracks = {name: track.arrays() for name, track in trace.parts.items()}
+        # the parts' rows as Python lists (bisect on floats is numpy's searchsorted, and list
+        # items are cheaper to pick than numpy rows; np.array gives back the same doubles)
+        self._rows: list[tuple[str, list[float], Any, Any, Any]] = [
+            (n, a.tolist(), b.tolist(), c.tolist(), d.tolist())
+            for n, (a, b, c, d) in self._tracks.items()
+        ]
+        self._draws = 6 * len(self._rows)
+        """Noise draws per sample: six per part of the trace (the present ones use theirs)."""
         self._cached: SensorReading | None = None
         self._valid_from = math.inf
         self._valid_until = -math.inf
         self.upcoming: SensorReading | None = None
-        """The sample after the one held, made ahead (``None`` until the first hold)."""
+        """The sample after the one held, made ahead (``None`` until it is made)."""
+        self._ahead: list[Any] = []
+        """The upcoming sample's work so far: [k, noise stage...] (see :meth:`_make_ahead`)."""
 
     def read(self, t: float) -> SensorReading:
         """The latest sample available at ``t`` (capture at k / rate, available after latency).
 
-        While a sample is held, the first read of it again also makes the next sample ahead
-        (:attr:`upcoming`): a reading depends only on its sample number, so making it early
-        changes no number and spreads the work over the cycles of the hold.
+        While a sample is held, each read of it again does one step of making the next sample
+        ahead (:attr:`upcoming`; :meth:`_make_ahead`): a reading depends only on its sample
+        number, so making it early changes no number and spreads the work over the cycles of
+        the hold.
         """
         if self._valid_from <= t < self._valid_until and self._cached is not None:
             cached = self._cached
-            if self.upcoming is None or self.upcoming.sample <= cached.sample:
-                self.upcoming = self._reading(cached.sample + 1)
+            upcoming = self.upcoming
+            if upcoming is None or upcoming.sample <= cached.sample:
+                self._make_ahead(cached.sample + 1)
             return cached
         o = self.options
         k = math.floor((t - o.latency) * o.rate + 1e-9)
@@ -176,24 +185,43 @@ class EmulatedSensor:
         self._valid_until = (k + 1) / o.rate + o.latency - 1e-9 / o.rate
         return reading
 
-    def _reading(self, k: int) -> SensorReading:
-        """Sample ``k`` (captured at k / rate) as the sensor gives it."""
+    def _make_ahead(self, k: int) -> None:
+        """One step of making sample ``k`` ahead, a few microseconds each.
+
+        The noise generator of a sample is ``default_rng([seed, k])``, made in its three
+        parts (seed sequence, bit generator, draws: the same numbers), then the reading.
+        """
+        work = self._ahead
+        if not work or work[0] != k:
+            work[:] = [k]
+        o = self.options
+        if o.noise > 0 and self._draws:
+            stage = len(work)
+            if stage == 1:
+                work.append(np.random.SeedSequence([o.seed, k]))
+                return
+            if stage == 2:
+                work.append(np.random.PCG64(work[1]))
+                return
+            if stage == 3:
+                work.append(np.random.Generator(work[2]).uniform(-o.noise, o.noise, self._draws))
+                return
+            self.upcoming = self._reading(k, work[3])
+        else:
+            self.upcoming = self._reading(k)
+        work.clear()
+
+    def _reading(self, k: int, draws: Any = None) -> SensorReading:
+        """Sample ``k`` (captured at k / rate) as the sensor gives it.
+
+        ``draws`` are the sample's noise draws when made already (:meth:`_make_ahead`).
+        """
         o = self.options
         stamp = k / o.rate
-        # the parts' rows as Python lists, once (bisect on floats is numpy's searchsorted, and
-        # list items are cheaper to pick than numpy rows; np.array gives back the same doubles)
-        lists: tuple[object, list[tuple[str, list[float], Any, Any, Any]]] | None
-        lists = getattr(self, "_lists", None)
-        if lists is None or lists[0] is not self._tracks:
-            rows = [
-                (n, a.tolist(), b.tolist(), c.tolist(), d.tolist())
-                for n, (a, b, c, d) in self._tracks.items()
-            ]
-            lists = self._lists = (self._tracks, rows)
         names: list[str] = []
         starts, ends, radii = [], [], []
         fault = None
-        for name, times, s, e, r in lists[1]:
+        for name, times, s, e, r in self._rows:
             i = bisect.bisect_right(times, stamp + 1e-9) - 1
             if i < 0 or r[i] <= 0:  # not yet there, or left (a radius-0 row): not a fault
                 continue
@@ -203,25 +231,18 @@ class EmulatedSensor:
             starts.append(s[i])
             ends.append(e[i])
             radii.append(r[i])
-        if names and o.noise > 0:
+        if not names:
+            return SensorReading(k, stamp, (), EMPTY, fault)
+        if o.noise > 0:
             # every sample has its own generator (seed, k), so a sample's noise never depends
-            # on which samples were read before; generators are made per block of samples
-            # (their set-up is most of the cost), and one draw of 6 per part gives the same
-            # numbers as one draw per part
-            block: tuple[int, list[Any]] | None = getattr(self, "_noise", None)
-            if block is None or not block[0] <= k < block[0] + len(block[1]):
-                first = k
-                draws = [
-                    np.random.default_rng([o.seed, first + j]).uniform(
-                        -o.noise, o.noise, 6 * len(lists[1])
-                    )
-                    for j in range(NOISE_BLOCK)
-                ]
-                block = self._noise = (first, draws)
-            jitter = block[1][k - block[0]][: 6 * len(names)].reshape(-1, 6)
+            # on which samples were read before; one draw of 6 per part gives the same numbers
+            # as one draw per part
+            if draws is None:
+                draws = np.random.default_rng([o.seed, k]).uniform(-o.noise, o.noise, self._draws)
+            jitter = draws[: 6 * len(names)].reshape(-1, 6)
             start_array = np.array(starts) + jitter[:, :3]
             end_array = np.array(ends) + jitter[:, 3:]
         else:  # + 0.0 as the noise-free draw always did (a -0.0 end is sensed as 0.0)
             start_array, end_array = np.array(starts) + 0.0, np.array(ends) + 0.0
-        capsules = CapsuleSet(start_array, end_array, np.array(radii)) if names else EMPTY
+        capsules = CapsuleSet(start_array, end_array, np.array(radii))
         return SensorReading(k, stamp, tuple(names), capsules, fault)

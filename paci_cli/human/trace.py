@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
@@ -117,6 +117,39 @@ def _col(name: str) -> int:
     return COLUMNS.index(name) + 1
 
 
+def _checked_geometry(
+    geometry: list[str], line: int, problem: Callable[..., None]
+) -> tuple[list[float], bool]:
+    """The seven numbers of a geometry row, field by field; (values, True) at the first bad one.
+
+    The first field that is not a number, not finite or beyond its bound is reported through
+    ``problem(line, col, code, message, hint)``.
+    """
+    values: list[float] = []
+    for k, text in enumerate(geometry):
+        col = k + 3
+        try:
+            value = float(text)
+        except ValueError:
+            problem(line, col, "trace-value", f"{COLUMNS[col - 1]}: {text!r} is not a number")
+            return values, True
+        if not math.isfinite(value):
+            problem(line, col, "trace-value", f"{COLUMNS[col - 1]}: {text} is not finite")
+            return values, True
+        bound = MAX_RADIUS if k == 6 else MAX_COORDINATE
+        if abs(value) > bound:
+            problem(
+                line,
+                col,
+                "trace-value",
+                f"{COLUMNS[col - 1]}: {value:g} m is beyond {bound:g} m",
+                "positions are metres in the robot base frame",
+            )
+            return values, True
+        values.append(value)
+    return values, False
+
+
 def _rows(path: Path) -> Iterator[tuple[int, list[str]]]:
     with path.open(newline="", encoding="utf-8-sig") as handle:
         reader = csv.reader(handle)
@@ -179,7 +212,7 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
             if len(row) != len(COLUMNS):
                 problem(line, 1, "trace-row", f"expected {len(COLUMNS)} fields, found {len(row)}")
                 continue
-            cells = [c.strip() for c in row]
+            cells = list(map(str.strip, row))
             try:
                 t = float(cells[0])
             except ValueError:
@@ -249,34 +282,16 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
             if not part:
                 problem(line, _col("part"), "trace-row", "a geometry row needs a part name")
                 continue
-            values: list[float] = []
-            bad = False
-            for k, text in enumerate(geometry):
-                col = k + 3
-                try:
-                    value = float(text)
-                except ValueError:
-                    problem(
-                        line, col, "trace-value", f"{COLUMNS[col - 1]}: {text!r} is not a number"
-                    )
-                    bad = True
-                    break
-                if not math.isfinite(value):
-                    problem(line, col, "trace-value", f"{COLUMNS[col - 1]}: {text} is not finite")
-                    bad = True
-                    break
-                bound = MAX_RADIUS if k == 6 else MAX_COORDINATE
-                if abs(value) > bound:
-                    problem(
-                        line,
-                        col,
-                        "trace-value",
-                        f"{COLUMNS[col - 1]}: {value:g} m is beyond {bound:g} m",
-                        "positions are metres in the robot base frame",
-                    )
-                    bad = True
-                    break
-                values.append(value)
+            try:  # the common row: seven numbers within their bounds (NaN fails abs() <= ...)
+                values = list(map(float, geometry))
+                bad = not (
+                    all(map(MAX_COORDINATE.__ge__, map(abs, values[:6])))
+                    and abs(values[6]) <= MAX_RADIUS
+                )
+            except ValueError:
+                bad = True
+            if bad:  # find and report the first bad field, as the row is read field by field
+                values, bad = _checked_geometry(geometry, line, problem)
             if bad:
                 continue
             if values[6] <= 0:
@@ -296,7 +311,9 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
                         "PERSON/PART: a person may walk in later",
                     )
                     continue
-            track = parts.setdefault(part, PartTrack(part))
+            track = parts.get(part)
+            if track is None:
+                track = parts[part] = PartTrack(part)
             track.times.append(t)
             track.starts.append((values[0], values[1], values[2]))
             track.ends.append((values[3], values[4], values[5]))

@@ -344,11 +344,11 @@ class DistanceQuery:
             else:
                 self.geometry_data.deactivateCollisionPair(k)
 
-    def prepare(self, capsules: CapsuleSet) -> None:
+    def prepare(self, capsules: CapsuleSet) -> bool:
         """Work out the placement of one more capsule a later :meth:`set_capsules` will place.
 
         Only the arithmetic moves ahead (the same numbers, one capsule per call, so the work
-        spreads over cycles); nothing the distance uses changes.
+        spreads over cycles); nothing the distance uses changes. False when all were made.
         """
         prepared = self._prepared
         if prepared is None or prepared[0] is not capsules:
@@ -356,6 +356,8 @@ class DistanceQuery:
         done = prepared[1]
         if len(done) < len(capsules.radii):
             done.append(_placement(capsules, len(done)))
+            return True
+        return False
 
     def set_capsules(self, capsules: CapsuleSet) -> None:
         """Place the capsules the next :meth:`distance` calls measure against."""

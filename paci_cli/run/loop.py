@@ -152,6 +152,12 @@ class OnlineRun:
         """The segments that ended, each with its start and end [s]; summarised at the end."""
         self.failsafe_reason: str | None = None
         self.last_sample = -2
+        self.made_ahead = hasattr(sensor, "upcoming")
+        """The sensor makes its next sample ahead (the emulated one; a live source does not)."""
+        self.quiet = False
+        """This cycle had no sensor work: the next segment's run is made in such a cycle."""
+        self.next_run: SegmentRun | None = None
+        """The next segment's run, made ahead in a quiet cycle; begun when its segment starts."""
         self.k = 0
         self.index = 0
         self.segment_start = 0.0
@@ -162,7 +168,12 @@ class OnlineRun:
         """Start the plan's ``i``-th segment at ``now`` [s], the robot as last commanded."""
         ref = self.plan.segments[i]
         behavior = self.behaviors[i]
-        run = SegmentRun(self.context, ref, behavior, now, previous)
+        run = self.next_run
+        self.next_run = None
+        if run is not None and run.segment is ref:
+            run.begin(now, previous)
+        else:
+            run = SegmentRun(self.context, ref, behavior, now, previous)
         self.setting = self.settings[i]
         if self.failsafe_reason is not None:
             run.enter_failsafe(now)
@@ -183,6 +194,7 @@ class OnlineRun:
         ahead = getattr(self.sensor, "upcoming", None)  # a sample made ahead by an earlier read
         reading = self.sensor.read(t)
         self.context.reading = reading
+        self.quiet = False
         if reading.sample != self.last_sample:
             self.query.set_capsules(reading.capsules)
             self.last_sample = reading.sample
@@ -190,7 +202,10 @@ class OnlineRun:
             for observer in self.observers:
                 observer.sample(t, reading)
         elif ahead is not None and ahead.sample > reading.sample:
-            self.query.prepare(ahead.capsules)  # its placements, off the cycle that gets it
+            # its placements, off the cycle that gets it (quiet once they are all made)
+            self.quiet = not self.query.prepare(ahead.capsules)
+        else:
+            self.quiet = not self.made_ahead  # else the read made a step of the next sample
         q = self.backend.read_state()
         distance = self.query.distance(q)
         self.predicted = (
@@ -273,6 +288,13 @@ class OnlineRun:
             self.start_segment(self.index, end, current.follower.last)
         if t >= self.max_time:
             return "timeout", f"the run exceeded {self.max_time:g} s of simulated time"
+        if self.quiet and self.next_run is None and self.index + 1 < len(self.plan.segments):
+            # the next segment's run holds nothing that depends on when it starts: made here,
+            # its start costs the cycle that ends this segment only a begin()
+            following = self.index + 1
+            self.next_run = SegmentRun(
+                self.context, self.plan.segments[following], self.behaviors[following], None
+            )
         return None
 
     def cycle(self, t: float) -> tuple[Status, str] | None:

@@ -89,7 +89,7 @@ class SegmentRun:
         run: RunContext,
         segment: SegmentRef,
         behavior: BehaviorRef,
-        start_time: float,
+        start_time: float | None,
         previous: Command | None = None,
     ) -> None:
         self.run = run
@@ -100,7 +100,7 @@ class SegmentRun:
         budget = run.planning_budget or behavior.replan_budget
         self._online = run.online_with(budget)
         self.original = reference_of(segment)
-        self.follower = Follower(self.original, run.acceleration_limits, previous)
+        self.follower = Follower(self.original, run.acceleration_limits)
         self.velocity_limits = run.velocity_limits * segment.velocity_scale
         self.acceleration_limits = run.acceleration_limits * segment.acceleration_scale
         self.controllers: dict[str, Controller] = {
@@ -124,8 +124,20 @@ class SegmentRun:
         """The sensed separation of the current cycle [m] (decisions may use a predicted one)."""
         initial = self._evaluate(math.inf, 0.0)
         self.active_name = min(initial, key=lambda k: initial[k])
-        self.active_since = start_time
         self.stats.used.append(self.active_name)
+        if start_time is not None:
+            self.begin(start_time, previous)
+
+    def begin(self, start_time: float, previous: Command | None = None) -> None:
+        """Start at ``start_time`` [s], the robot as last commanded (``previous``).
+
+        A run made with ``start_time`` ``None`` (ahead of its start: nothing it holds depends
+        on when it starts) starts here; the constructor calls it otherwise.
+        """
+        self.start_time = start_time
+        if previous is not None:  # the follower's first cycles keep the limits relative to it
+            self.follower.last = previous
+        self.active_since = start_time
         self.controllers[self.active_name].initialise(start_time)
 
     # -- services for the controllers ------------------------------------------------------

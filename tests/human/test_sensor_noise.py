@@ -1,6 +1,6 @@
 """The emulated sensor's noise: one generator per sample (seed, k), whatever the read order.
 
-The noise is drawn per block of samples for speed; what users rely on is that a sample's noise
+The noise of the next sample is made ahead, step by step, while one is held; what users rely on is that a sample's noise
 is that of its own generator, so a run's results never depend on how (or how often) the sensor
 was read before.
 """
@@ -11,7 +11,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from paci_cli.human.sensor import NOISE_BLOCK, EmulatedSensor, SensorOptions
+from paci_cli.human.sensor import EmulatedSensor, SensorOptions
 from paci_cli.human.trace import trace_from_rows
 
 
@@ -45,13 +45,13 @@ def _expected(trace, options, k):
 @given(
     seed=st.integers(0, 2**31),
     noise=st.sampled_from([0.0, 0.003, 0.01, 0.05]),
-    ks=st.lists(st.integers(0, 4 * NOISE_BLOCK), min_size=1, max_size=20),
+    ks=st.lists(st.integers(0, 128), min_size=1, max_size=20),
 )
 def test_each_sample_has_its_own_noise_in_any_read_order(seed, noise, ks):
     trace = _trace()
     options = SensorOptions(rate=5.0, noise=noise, seed=seed)
     sensor = EmulatedSensor(trace, options)
-    for k in ks:  # any order, repeats and jumps across blocks
+    for k in ks:  # any order, repeats and jumps
         reading = sensor.read(k / options.rate + 0.01)
         assert reading.sample == k
         starts, ends = _expected(trace, options, k)
