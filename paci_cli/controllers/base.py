@@ -8,10 +8,14 @@ narrow :class:`SegmentServices` protocol, nothing more.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple, Protocol
+
+import numpy as np
 
 if TYPE_CHECKING:
     from paci_cli.formats.distances import SafetyDistances
+    from paci_cli.kin.robot import FloatArray
     from paci_cli.run.detours import Attempt, Problem
     from paci_cli.run.replanning import OnlinePlanning
 
@@ -106,6 +110,20 @@ class Controller:
         """
         return False
 
+    def rests(self, times: FloatArray, distance: float, delays: Sequence[float]) -> int:
+        """How many of the next cycles, from the first, :meth:`resting` holds in.
+
+        The cycles are at ``times`` [s], each with its ``delays`` [s], the robot at rest and
+        the separation ``distance`` [m] unchanged; nothing is updated in between (the promise
+        of :meth:`resting`), so the held cycles can run at once (:mod:`paci_cli.run.hold`).
+        This default asks :meth:`resting` cycle by cycle; a controller may count the same
+        comparisons vectorised.
+        """
+        for i, (t, delay) in enumerate(zip(times.tolist(), delays, strict=True)):
+            if not self.resting(Situation(t, distance, delay, True)):
+                return i
+        return len(times)
+
     def _updates_as(self, cls: type[Controller]) -> bool:
         """True when this controller's ``update`` is ``cls``'s (its promise then holds)."""
         return type(self).update is cls.update
@@ -116,3 +134,10 @@ class Controller:
     def values(self) -> tuple[float, ...]:
         """This cycle's values of the :attr:`telemetry` columns."""
         return ()
+
+
+def leading(mask: Any) -> int:
+    """The number of leading true values of a boolean array [-]."""
+    if mask.all():
+        return len(mask)
+    return int(np.argmin(mask))

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, ClassVar
 
-from paci_cli.controllers.base import Controller, SegmentServices, Situation
+from paci_cli.controllers.base import Controller, SegmentServices, Situation, leading
 
 if TYPE_CHECKING:
+    from paci_cli.kin.robot import FloatArray
     from paci_cli.run.detours import Attempt, Problem
 
 
@@ -101,6 +103,24 @@ class Replan(Controller):
         if self.failed is None:
             return False
         return self.failed.change(self.segment.problem(), self.segment.noise_allowance) is None
+
+    def rests(self, times: FloatArray, distance: float, delays: Sequence[float]) -> int:
+        """:meth:`resting`'s comparisons over the cycles at ``times`` [s], vectorised."""
+        if type(self).resting is not Replan.resting:
+            return super().rests(times, distance, delays)
+        if self.state == "following" or not self.blocked or not self._updates_as(Replan):
+            return 0
+        if self.state == "planning":
+            attempt = self.pending
+            return len(times) if attempt is None else leading(times < attempt.ready - 1e-9)
+        waiting = times < self.next_attempt - 1e-9
+        allowance = self.segment.noise_allowance
+        if waiting.all() or self.failures >= self.settings.max_failures:
+            return len(times)
+        failed = self.failed  # its problem stays the same while the robot is held
+        if failed is not None and failed.change(self.segment.problem(), allowance) is None:
+            return len(times)
+        return leading(waiting)
 
     def _finish(self, t: float) -> float:
         """Once the pending attempt's latency has passed: follow its detour, or back off."""

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, ClassVar
 
-from paci_cli.controllers.base import Controller, Situation
+from paci_cli.controllers.base import Controller, Situation, leading
+
+if TYPE_CHECKING:
+    from paci_cli.kin.robot import FloatArray
 
 RESUME_HYSTERESIS = 0.02
 """The path must be this much farther than t [m] before the robot resumes."""
@@ -52,3 +56,14 @@ class StopAndGo(Controller):
             since = self.clear_since
             return since is not None and not situation.t - since >= RESUME_DWELL
         return self.clear_since is None
+
+    def rests(self, times: FloatArray, distance: float, delays: Sequence[float]) -> int:
+        """:meth:`resting`'s comparisons over the cycles at ``times`` [s], vectorised."""
+        if type(self).resting is not StopAndGo.resting:
+            return super().rests(times, distance, delays)
+        if not self.blocked or not self._updates_as(StopAndGo):
+            return 0
+        if distance > self.threshold() + RESUME_HYSTERESIS:
+            since = self.clear_since
+            return 0 if since is None else leading(~((times - since) >= RESUME_DWELL))
+        return len(times) if self.clear_since is None else 0

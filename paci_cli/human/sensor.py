@@ -176,6 +176,12 @@ class EmulatedSensor:
         self._valid_until = (k + 1) / o.rate + o.latency - 1e-9 / o.rate
         return reading
 
+    def held(self) -> tuple[float, float]:
+        """The times [s] from and until which :meth:`read` gives the reading it gave last."""
+        if self._cached is None:
+            return math.inf, -math.inf
+        return self._valid_from, self._valid_until
+
     def _reading(self, k: int) -> SensorReading:
         """Sample ``k`` (captured at k / rate) as the sensor gives it."""
         o = self.options

@@ -35,6 +35,12 @@ class Alarm:
         if on != self.sounding:
             self.set(on, t, segment, distance)
 
+    def steady(self, segment: SegmentRun, distance: float) -> bool:
+        """True when :meth:`update` with this separation [m] in ``segment`` changes nothing."""
+        armed = "alert" in segment.behavior.controllers and not segment.failsafe
+        limit = segment.distances.alert + (HYSTERESIS if self.sounding else 0.0)
+        return (armed and distance <= limit) == self.sounding
+
     def set(self, on: bool, t: float, segment: SegmentRun, distance: float) -> None:
         """Switch the alarm and record it in ``segment``."""
         self.sounding = on

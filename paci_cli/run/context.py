@@ -23,12 +23,14 @@ class RunDiagnostics:
         cycle_times: wall time of every control cycle [s].
         planned_cycles: indices of the cycles in which an online plan was computed.
         rested_cycles: cycles that kept the robot at rest the short way (``shortcut_rest``).
+        held_cycles: of those, the cycles run at once (``fast_forward``, :mod:`paci_cli.run.hold`).
     """
 
     planning: list[tuple[str, bool, float]] = field(default_factory=list)
     cycle_times: list[float] = field(default_factory=list)
     planned_cycles: list[int] = field(default_factory=list)
     rested_cycles: int = 0
+    held_cycles: int = 0
 
 
 @dataclass

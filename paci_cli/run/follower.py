@@ -227,6 +227,7 @@ class Follower:
             q = self._q[-1]
             self.sigma = 0.0
             self._advance = 0.0
+            self.still = not previous.qd.any()  # then the next step gives this one's numbers
             v = np.zeros_like(q)
             self.last = Command(q.copy(), v, (v - previous.qd) / dt)
             return self.last

@@ -38,6 +38,7 @@ from paci_cli.results.summary import (
 from paci_cli.run.alarm import Alarm
 from paci_cli.run.context import RunContext
 from paci_cli.run.follower import Command, prepare
+from paci_cli.run.hold import fast_forward
 from paci_cli.run.latency import LatencyModel
 from paci_cli.run.observers import LiveView, RecorderObserver, RunObserver
 from paci_cli.run.options import RunOptions
@@ -308,6 +309,8 @@ class OnlineRun:
                 cycle_times.append(time.perf_counter() - began)
                 self.k += 1
                 self.context.cycle = self.k
+                if ended is None and self.current.rested == self.k - 1:  # held cycles at once,
+                    fast_forward(self, GC_EVERY - 1 - self.k % GC_EVERY)  # to the next collection
                 if ended is None and self.backend.realtime and not live:
                     time.sleep(max(0.0, self.step - (time.perf_counter() - began)))
                 elif ended is None and live:  # no drift against the tracker's clock

@@ -33,6 +33,9 @@ class RunOptions:
         shortcut_rest: cycles that keep a robot at rest skip the controller's update and the
             follower's step when neither can change anything (the same results, cheaper);
             ``False`` runs every step in full (tests compare the two).
+        fast_forward: with ``shortcut_rest``, the cycles of a held robot beside an unchanged
+            sensor sample, with nothing due, run at once (:mod:`paci_cli.run.hold`; the same
+            results); ``False`` runs each through the loop.
     """
 
     rate: float = 100.0
@@ -45,6 +48,7 @@ class RunOptions:
     confirm_after: float | None = None
     prediction: PredictionOverride | None = None
     shortcut_rest: bool = True
+    fast_forward: bool = True
 
     def __post_init__(self) -> None:
         if not 1.0 <= self.rate <= 10_000.0:

@@ -71,6 +71,11 @@ class AlertClock:
         if distance <= segment.distances.alert:
             self.cycles += 1
 
+    def held(self, times: list[float], segment: SegmentRun, distance: float) -> None:
+        """The cycles at ``times`` [s], all with separation ``distance`` [m], at once."""
+        if distance <= segment.distances.alert:
+            self.cycles += len(times)
+
     @property
     def total(self) -> float:
         """Time inside the alert distance [s]."""
