@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -348,3 +349,106 @@ def test_leading_counts_the_first_true_values():
     assert leading(np.array([True, True])) == 2
     assert leading(np.array([False])) == 0
     assert leading(np.array([], dtype=bool)) == 0
+
+
+# -- the exact counts: time limits and the switching margin -----------------------------
+
+
+@given(
+    k=st.integers(0, 10**6),
+    step=st.sampled_from([0.01, 0.02, 0.004, 1 / 30, 1e-4]),
+    ahead=st.floats(-1.0, 50.0),
+    limit=st.integers(0, 5000),
+)
+def test_before_counts_as_the_cycles_compare(k, step, ahead, limit):
+    from paci_cli.run.hold import before
+
+    end = k * step + ahead * step
+    count = 0
+    while count < limit and (k + count) * step < end:
+        count += 1
+    assert before(end, k, step, limit) == count
+
+
+@given(
+    table=st.lists(
+        st.tuples(st.floats(-2.0, 5.0), st.floats(0.0, 0.5), st.floats(0.0, 3.0)),
+        min_size=2,
+        max_size=5,
+    ),
+    active=st.integers(0, 4),
+    distance=st.one_of(st.just(math.inf), st.floats(0.0, 1.0)),
+    failures=st.lists(st.integers(0, 3), min_size=5, max_size=5),
+    delay=st.floats(0.0, 20.0),
+    count=st.integers(1, 400),
+    step=st.sampled_from([0.01, 0.02, 0.004]),
+)
+def test_a_clear_hold_has_no_switch_in_any_cycle(
+    table, active, distance, failures, delay, count, step
+):
+    """When both ends clear the margin, no cycle in between would switch (cycle by cycle)."""
+    from paci_cli.run.hold import _clear
+    from paci_cli.run.segment import FAILURE_PENALTY, MIN_DISTANCE, SWITCH_MARGIN
+
+    names = [f"c{i}" for i in range(len(table))]
+    active_name = names[active % len(names)]
+    rows = [(n, b, d, p) for n, (b, d, p) in zip(names, table, strict=True)]
+    failed = {n: f for n, f in zip(names, failures, strict=False) if f}
+    segment = SimpleNamespace(
+        table=rows,
+        active_name=active_name,
+        failures=failed,
+        sensed=distance,
+        costs=dict.fromkeys(names, 0.0),
+    )
+    delays = [delay]
+    for _ in range(count - 1):
+        delays.append(delays[-1] + step)
+    if not _clear(segment, delays[0], delays[-1]):
+        return
+    for d in delays:  # SegmentRun._evaluate and the cost part of _challenger, as written
+        floor = MIN_DISTANCE if distance < MIN_DISTANCE else distance
+        inverse = 0.0 if math.isinf(distance) else 1.0 / floor
+        costs = {
+            n: b + di * inverse + p * d + FAILURE_PENALTY * failed.get(n, 0) for n, b, di, p in rows
+        }
+        best = min(costs, key=costs.__getitem__)
+        current = costs[active_name]
+        assert best == active_name or costs[best] >= current - (SWITCH_MARGIN * abs(current) + 0.01)
+
+
+# -- set-up made once per trace / robot --------------------------------------------------
+
+
+def test_sensors_of_one_trace_share_its_tables_and_read_the_same():
+    plan, robot = _part("transfer")
+    trace = _trace(plan, robot, plan.segments[0].id, 0.5, 1.0, 2.0, 0.2, None, False)
+    options = SensorOptions(seed=4)
+    first, second = EmulatedSensor(trace, options), EmulatedSensor(trace, options)
+    assert first._tracks is second._tracks
+    times = [0.0, 0.55, 1.0, 1.37, 2.5, 4.0]
+    for t in times:
+        a, b = first.read(t), second.read(t)
+        assert a.sample == b.sample and a.names == b.names
+        assert np.array_equal(a.capsules.starts, b.capsules.starts)
+    # rows added to the trace: a new sensor sees them
+    part = next(iter(trace.parts.values()))
+    part.times.append(part.times[-1] + 100.0)
+    part.starts.append(part.starts[-1])
+    part.ends.append(part.ends[-1])
+    part.radii.append(part.radii[-1])
+    assert EmulatedSensor(trace, options)._tracks is not first._tracks
+
+
+def test_the_latency_model_needs_no_collision_world_for_a_measured_robot():
+    from paci_cli.kin.collision import CollisionWorld, ObstacleShape
+    from paci_cli.run.context import latency_model
+    from paci_cli.run.latency import LatencyModel
+
+    plan, robot = _part("transfer")
+    static = [
+        ObstacleShape(o.name, o.kind, tuple(o.dims), tuple(o.translation), tuple(o.quaternion))
+        for o in plan.scene
+    ]
+    pairs = len(CollisionWorld(robot, static).geometry.collisionPairs)
+    assert latency_model(robot, static) == LatencyModel.for_robot(robot.name, pairs)

@@ -137,6 +137,32 @@ def sensor_options(
         ) from None
 
 
+_Tables = dict[str, tuple[Any, Any, Any, Any]]
+_TABLES: dict[int, tuple[HumanTrace, int, _Tables, tuple[_Tables, list[Any]]]] = {}
+
+
+def _tables(trace: HumanTrace) -> tuple[_Tables, tuple[_Tables, list[Any]]]:
+    """The trace's parts as arrays, and as Python lists for :meth:`EmulatedSensor._reading`.
+
+    Made once per trace object (and again if its rows changed): every execution of a sweep
+    samples the same trace. The cache keeps the trace alive beside its tables, so an id is
+    never reused for another trace while its entry exists.
+    """
+    rows = sum(len(track.times) for track in trace.parts.values())
+    cached = _TABLES.get(id(trace))
+    if cached is not None and cached[0] is trace and cached[1] == rows:
+        return cached[2], cached[3]
+    tracks = {name: track.arrays() for name, track in trace.parts.items()}
+    lists = (
+        tracks,
+        [(n, a.tolist(), b.tolist(), c.tolist(), d.tolist()) for n, (a, b, c, d) in tracks.items()],
+    )
+    if len(_TABLES) > 64:
+        _TABLES.clear()
+    _TABLES[id(trace)] = (trace, rows, tracks, lists)
+    return tracks, lists
+
+
 class EmulatedSensor:
     """Samples a :class:`HumanTrace` at ``rate``; each part keeps its last row until the next."""
 
@@ -144,7 +170,7 @@ class EmulatedSensor:
         self.trace = trace
         self.options = options or SensorOptions()
         self.noise = self.options.noise
-        self._tracks = {name: track.arrays() for name, track in trace.parts.items()}
+        self._tracks, self._lists = _tables(trace)  # made once per trace (a sweep's runs)
         self._cached: SensorReading | None = None
         self._valid_from = math.inf
         self._valid_until = -math.inf

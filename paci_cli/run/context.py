@@ -10,7 +10,7 @@ from paci_cli.backends.base import RobotBackend
 from paci_cli.human.sensor import SensorReading
 from paci_cli.kin.collision import CapsuleSet, ObstacleShape
 from paci_cli.kin.robot import FloatArray, RobotModel
-from paci_cli.run.latency import LatencyModel
+from paci_cli.run.latency import MEASURED_CHECK_COST, LatencyModel
 from paci_cli.run.replanning import OnlinePlanning, Work
 
 
@@ -98,3 +98,18 @@ class RunContext:
         """A distinct positive OMPL seed per online planning attempt."""
         digest = hashlib.sha256(f"run:{self.seed}:{segment}:{attempt}".encode()).digest()
         return int.from_bytes(digest[:4], "little") % 2_147_483_646 + 1
+
+
+def latency_model(robot: RobotModel, static: list[ObstacleShape]) -> LatencyModel:
+    """The robot's model of simulated planning durations (:meth:`LatencyModel.for_robot`).
+
+    The robot's collision pairs (a collision world built to count them) only for a robot
+    without a measured check cost.
+    """
+    if robot.name in MEASURED_CHECK_COST:
+        return LatencyModel.for_robot(robot.name, 0)
+    from paci_cli.kin.collision import CollisionWorld
+
+    return LatencyModel.for_robot(
+        robot.name, len(CollisionWorld(robot, static).geometry.collisionPairs)
+    )

@@ -25,7 +25,7 @@ from paci_cli.backends.base import RobotBackend
 from paci_cli.human.prediction.separation import PredictedSeparation, PredictionSetting, resolve
 from paci_cli.human.sensor import Sensor, SensorOptions, SensorReading
 from paci_cli.human.trace import HumanTrace
-from paci_cli.kin.collision import CollisionWorld, DistanceQuery, ObstacleShape
+from paci_cli.kin.collision import DistanceQuery, ObstacleShape
 from paci_cli.kin.robot import RobotModel
 from paci_cli.plan.model import Plan
 from paci_cli.results.summary import (
@@ -36,10 +36,9 @@ from paci_cli.results.summary import (
     Status,
 )
 from paci_cli.run.alarm import Alarm
-from paci_cli.run.context import RunContext
+from paci_cli.run.context import RunContext, latency_model
 from paci_cli.run.follower import Command, prepare
 from paci_cli.run.hold import fast_forward
-from paci_cli.run.latency import LatencyModel
 from paci_cli.run.observers import LiveView, RecorderObserver, RunObserver
 from paci_cli.run.options import RunOptions
 from paci_cli.run.overrides import check_overrides, override_behavior
@@ -118,9 +117,7 @@ class OnlineRun:
             online_planning=options.online_planning,
             planning_budget=options.planning_budget,
             reading=sensor.read(0.0),
-            latency_model=LatencyModel.for_robot(
-                robot.name, len(CollisionWorld(robot, static).geometry.collisionPairs)
-            ),
+            latency_model=latency_model(robot, static),
             noise_allowance=0.005 + 2.0 * sensor.noise,
             listeners=list(observers),
             shortcut_rest=options.shortcut_rest,

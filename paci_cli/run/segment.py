@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from paci_cli.controllers import CONTROLLERS
-from paci_cli.controllers.base import Controller, Situation, leading
+from paci_cli.controllers.base import Controller, Situation
 from paci_cli.formats.distances import SafetyDistances
 from paci_cli.kin.planning import path_length
 from paci_cli.plan.model import BehaviorRef, SegmentRef
@@ -27,7 +27,6 @@ from paci_cli.run.replanning import (
 )
 
 if TYPE_CHECKING:
-    from paci_cli.kin.robot import FloatArray
     from paci_cli.run.context import RunContext
 
 SWITCH_DWELL = 0.3
@@ -130,6 +129,11 @@ class SegmentRun:
         self.active_since = start_time
         self.stats.used.append(self.active_name)
         self.controllers[self.active_name].initialise(start_time)
+
+    @property
+    def table(self) -> list[tuple[str, float, float, float]]:
+        """(controller, C_base, C_dist, C_delay) of each controller of the behaviour, in order."""
+        return self._table
 
     # -- services for the controllers ------------------------------------------------------
     def emit(self, kind: str, t: float, **fields: Any) -> None:
@@ -413,65 +417,8 @@ class SegmentRun:
         self.rested = self.run.cycle
         return self.follower.last
 
-    def holds(self, times: FloatArray, dt: float) -> int:
-        """How many of the next cycles, from the first, :meth:`_rest` keeps the robot held in.
-
-        The cycles are at ``times`` [s] (one control period ``dt`` [s] apart, right after one
-        that rested), the sensed separation unchanged: each would find no switch due and the
-        controller resting (:meth:`Controller.rests`) — the same float comparisons as the
-        cycles make one by one, on each cycle's own delay, vectorised.
-        """
-        controller = self.controllers[self.active_name]
-        if self.failsafe or len(times) == 0 or (controller.blocked and not self.obstacle_stopped):
-            return 0
-        n = len(times)
-        delay = self.stats.delay
-        delays = [delay]
-        if controller.blocked:  # the same additions as the cycles' ``stats.delay += dt``
-            for _ in range(n - 1):
-                delay += dt
-                delays.append(delay)
-        else:
-            delays *= n
-        n = self._no_switch(times, delays)
-        return controller.rests(times[:n], self.sensed, delays[:n]) if n else 0
-
-    def _no_switch(self, times: FloatArray, delays: list[float]) -> int:
-        """How many of the cycles at ``times`` [s], from the first, :meth:`_challenger` lets be.
-
-        :meth:`_evaluate` and :meth:`_challenger` on every cycle's delay [s] at once: the same
-        IEEE operations in the same order, element by element.
-        """
-        table = self._table
-        names = [name for name, _, _, _ in table]
-        if self.active_name not in names or len(set(names)) != len(names):
-            return 0
-        distance = self.sensed
-        floor = MIN_DISTANCE if distance < MIN_DISTANCE else distance
-        inverse = 0.0 if math.isinf(distance) else 1.0 / floor
-        failures = self.failures
-        constant = np.array([[base + dist * inverse] for _, base, dist, _ in table])
-        per_delay = np.array([[per] for _, _, _, per in table])
-        penalty = np.array([[FAILURE_PENALTY * failures.get(name, 0)] for name in names])
-        costs = constant + per_delay * np.array(delays)[None, :] + penalty
-        if not np.isfinite(costs).all():
-            return 0
-        controller = self.controllers[self.active_name]
-        if controller.committed:
-            return len(times)
-        best = costs.argmin(axis=0)
-        active = names.index(self.active_name)
-        current = costs[active]
-        cheapest = costs[best, np.arange(len(times))]
-        kept = (best == active) | ((times - self.active_since) < SWITCH_DWELL)
-        if controller.blocked:
-            reacts = np.array([self.controllers[name].reacts for name in names])
-            kept |= ~reacts[best]
-        kept |= cheapest >= current - (SWITCH_MARGIN * np.abs(current) + 0.01)
-        return leading(kept)
-
     def hold(self, dt: float, count: int) -> None:
-        """Run ``count`` held cycles (as :meth:`holds` counted them) of ``dt`` [s] at once.
+        """Run ``count`` held cycles of ``dt`` [s] at once (:mod:`paci_cli.run.hold`).
 
         The statistics advance by the same additions as ``count`` cycles of :meth:`_rest`;
         the costs are the last cycle's.
