@@ -134,6 +134,32 @@ def sensor_options(
         ) from None
 
 
+_Tables = dict[str, tuple[Any, Any, Any, Any]]
+_TABLES: dict[int, tuple[HumanTrace, int, _Tables, tuple[_Tables, list[Any]]]] = {}
+
+
+def _tables(trace: HumanTrace) -> tuple[_Tables, tuple[_Tables, list[Any]]]:
+    """The trace's parts as arrays, and as Python lists for :meth:`EmulatedSensor._reading`.
+
+    Made once per trace object (and again if its rows changed): every execution of a sweep
+    samples the same trace. The cache keeps the trace alive beside its tables, so an id is
+    never reused for another trace while its entry exists.
+    """
+    rows = sum(len(track.times) for track in trace.parts.values())
+    cached = _TABLES.get(id(trace))
+    if cached is not None and cached[0] is trace and cached[1] == rows:
+        return cached[2], cached[3]
+    tracks = {name: track.arrays() for name, track in trace.parts.items()}
+    lists = (
+        tracks,
+        [(n, a.tolist(), b.tolist(), c.tolist(), d.tolist()) for n, (a, b, c, d) in tracks.items()],
+    )
+    if len(_TABLES) > 64:
+        _TABLES.clear()
+    _TABLES[id(trace)] = (trace, rows, tracks, lists)
+    return tracks, lists
+
+
 class EmulatedSensor:
     """Samples a :class:`HumanTrace` at ``rate``; each part keeps its last row until the next."""
 
@@ -141,13 +167,10 @@ class EmulatedSensor:
         self.trace = trace
         self.options = options or SensorOptions()
         self.noise = self.options.noise
-        self._tracks = {name: track.arrays() for name, track in trace.parts.items()}
-        # the parts' rows as Python lists (bisect on floats is numpy's searchsorted, and list
-        # items are cheaper to pick than numpy rows; np.array gives back the same doubles)
-        self._rows: list[tuple[str, list[float], Any, Any, Any]] = [
-            (n, a.tolist(), b.tolist(), c.tolist(), d.tolist())
-            for n, (a, b, c, d) in self._tracks.items()
-        ]
+        # the parts' rows as arrays and as Python lists (bisect on floats is numpy's
+        # searchsorted, and list items are cheaper to pick than numpy rows; np.array gives
+        # back the same doubles), made once per trace (a sweep's runs share them)
+        self._tracks, (_, self._rows) = _tables(trace)
         self._draws = 6 * len(self._rows)
         """Noise draws per sample: six per part of the trace (the present ones use theirs)."""
         self._cached: SensorReading | None = None
@@ -184,6 +207,12 @@ class EmulatedSensor:
         self._valid_from = k / o.rate + o.latency - 1e-9 / o.rate
         self._valid_until = (k + 1) / o.rate + o.latency - 1e-9 / o.rate
         return reading
+
+    def held(self) -> tuple[float, float]:
+        """The times [s] from and until which :meth:`read` gives the reading it gave last."""
+        if self._cached is None:
+            return math.inf, -math.inf
+        return self._valid_from, self._valid_until
 
     def _make_ahead(self, k: int) -> None:
         """One step of making sample ``k`` ahead, a few microseconds each.

@@ -122,6 +122,8 @@ class SegmentRun:
         self.confirmed = False
         self.sensed = math.inf
         """The sensed separation of the current cycle [m] (decisions may use a predicted one)."""
+        self.rested = -1
+        """The index of the last cycle that kept the robot held the short way (:meth:`_rest`)."""
         initial = self._evaluate(math.inf, 0.0)
         self.active_name = min(initial, key=lambda k: initial[k])
         self.stats.used.append(self.active_name)
@@ -139,6 +141,11 @@ class SegmentRun:
             self.follower.last = previous
         self.active_since = start_time
         self.controllers[self.active_name].initialise(start_time)
+
+    @property
+    def table(self) -> list[tuple[str, float, float, float]]:
+        """(controller, C_base, C_dist, C_delay) of each controller of the behaviour, in order."""
+        return self._table
 
     # -- services for the controllers ------------------------------------------------------
     def emit(self, kind: str, t: float, **fields: Any) -> None:
@@ -419,7 +426,27 @@ class SegmentRun:
             stats.delay += dt
             stats.stopped_time += dt
         self.run.diagnostics.rested_cycles += 1
+        self.rested = self.run.cycle
         return self.follower.last
+
+    def hold(self, dt: float, count: int) -> None:
+        """Run ``count`` held cycles of ``dt`` [s] at once (:mod:`paci_cli.run.hold`).
+
+        The statistics advance by the same additions as ``count`` cycles of :meth:`_rest`;
+        the costs are the last cycle's.
+        """
+        stats = self.stats
+        if self.controllers[self.active_name].blocked:
+            for _ in range(count - 1):
+                stats.delay += dt
+                stats.stopped_time += dt
+            self._evaluate(self.sensed, stats.delay)
+            stats.delay += dt
+            stats.stopped_time += dt
+        else:
+            self._evaluate(self.sensed, stats.delay)
+        self.run.diagnostics.rested_cycles += count
+        self.rested += count
 
     def finish(self, t: float) -> None:
         """Terminate the active controller at the segment's end."""
