@@ -6,6 +6,7 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import coal
 import numpy as np
@@ -129,6 +130,9 @@ class CollisionWorld:
         if gripper_width is not None:
             self.set_gripper_width(gripper_width)
         self._broadphase: pin.BroadPhaseManager_NaiveCollisionManager | None = None
+        self._callback: Any = None  # the broad phase's callback; None: the full pair loop
+        self._update: Any = None  # the broad phase's bound methods
+        self._collide: Any = None
         self._search: list[int] = []  # pairs in the order a new witness is looked for
         self._witness = -1  # the pair that collided last (tested first when blocked is set)
         self._blocked = False
@@ -148,11 +152,17 @@ class CollisionWorld:
         for obj in self.geometry.geometryObjects:
             obj.geometry.computeLocalAABB()
             if not obj.geometry.aabb_local.volume() > 0.0:
-                self._broadphase = None
+                self._broadphase = self._callback = None
                 return
-        self._broadphase = pin.BroadPhaseManager_NaiveCollisionManager(
+        self._broadphase = broadphase = pin.BroadPhaseManager_NaiveCollisionManager(
             self.model, self.geometry, self.geometry_data
         )
+        # ``pin.computeCollisions(manager, True)`` is this callback's pass over the boxes too;
+        # the overloaded free function costs more to call than the pass itself, so the manager
+        # is called directly with one callback kept (coal's manager re-initialises it).
+        self._callback = pin.CollisionCallBackDefault(self.geometry, self.geometry_data, True)
+        self._update = broadphase.update
+        self._collide = broadphase.collide
         pairs = list(self.geometry.collisionPairs)
         scene = [k for k, p in enumerate(pairs) if p.second < self.robot_offset]
         scene.sort(key=lambda k: pairs[k].second)  # obstacle by obstacle: the human first
@@ -171,7 +181,7 @@ class CollisionWorld:
         shape.computeLocalAABB()  # the broad phase's box of it
         obj.placement = placement
         if not shape.aabb_local.volume() > 0.0:
-            self._broadphase = None
+            self._broadphase = self._callback = None
 
     def with_margin(self, margin: float) -> CollisionWorld:
         """The same robot, obstacles and gripper width, with another security margin [m]."""
@@ -190,8 +200,8 @@ class CollisionWorld:
         collides again, and one colliding pair is the answer of the whole test. After a free
         one, the broad phase runs at once (free configurations come in runs too).
         """
-        broadphase = self._broadphase
-        if broadphase is None:
+        callback = self._callback
+        if callback is None:
             return bool(
                 _collisions(self.model, self.data, self.geometry, self.geometry_data, q, True)
             )
@@ -200,8 +210,8 @@ class CollisionWorld:
         blocked = self._blocked
         if blocked and _pair_collides(geometry, data, self._witness):
             return True
-        broadphase.update(False)
-        if not _collisions(broadphase, True):
+        self._update(False)
+        if not self._collide(callback):
             self._blocked = False
             return False
         if not blocked and self._witness >= 0 and _pair_collides(geometry, data, self._witness):
