@@ -116,9 +116,26 @@ class PlannerGuardExceeded(Exception):
         self.validity_checks = validity_checks
 
 
+class Clear:
+    """A validity check that is "not in collision": free where ``collides`` says no.
+
+    The planner's loops call ``collides`` themselves (one Python call less per check).
+    """
+
+    __slots__ = ("collides",)
+
+    def __init__(self, collides: StateCheck) -> None:
+        self.collides = collides
+
+    def __call__(self, q: FloatArray) -> bool:
+        """True when ``q`` [rad] is free."""
+        return not self.collides(q)
+
+
 class _Counter:
     def __init__(self, free: StateCheck) -> None:
         self.free = free
+        self.collides = free.collides if isinstance(free, Clear) else None
         self.calls = 0
 
     def __call__(self, q: FloatArray) -> bool:
@@ -127,8 +144,17 @@ class _Counter:
 
     def all_free(self, points: FloatArray) -> bool:
         """Each point in order up to the first blocked one, counted (one call per point)."""
-        free = self.free
         n = 0
+        collides = self.collides
+        if collides is not None:
+            for q in points:
+                n += 1
+                if collides(q):
+                    self.calls += n
+                    return False
+            self.calls += n
+            return True
+        free = self.free
         for q in points:
             n += 1
             if not free(q):
@@ -252,11 +278,7 @@ def padded_check(
     tight = [p for p in (start, goal) if padded.in_collision(p)]
     padded_collides = padded.in_collision
     if not tight:
-
-        def clear(q: FloatArray) -> bool:
-            return not padded_collides(q)
-
-        return clear
+        return Clear(padded_collides)
 
     points = [(p, p.tolist()) for p in tight]
     exact_collides = world.in_collision
@@ -320,12 +342,23 @@ def _ompl_plan(
     buffer = np.empty(dof)
 
     free = check.free
+    collides = check.collides
+    joints = tuple(range(dof))
 
     def valid(state: object) -> bool:
-        for i in range(dof):
+        for i in joints:
             buffer[i] = state[i]  # type: ignore[index]
         check.calls += 1
         return free(buffer)
+
+    if collides is not None:
+        blocked = collides
+
+        def valid(state: object) -> bool:  # the same, calling the collision test itself
+            for i in joints:
+                buffer[i] = state[i]  # type: ignore[index]
+            check.calls += 1
+            return not blocked(buffer)
 
     setup.setStateValidityChecker(valid)
     info = setup.getSpaceInformation()

@@ -138,6 +138,30 @@ class _ConstAccelProfile:
             q_s, q_ss = spline.orders(s, (1, 2))
         return q, q_s * v[:, None], q_ss * (v * v)[:, None] + q_s * u[:, None]
 
+    def limit_ratios(
+        self, spline: CubicPath, times: FloatArray, velocity: FloatArray, acceleration: FloatArray
+    ) -> tuple[float, float]:
+        """Largest |qd| / velocity and |qdd| / acceleration at ``times`` [-].
+
+        The numbers of :meth:`evaluate` (each element by the same operations), laid out joint
+        by joint and computed in place.
+        """
+        i = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.u) - 1)
+        tau = times - self.t[i]
+        sd, u = self.sd[i], self.u[i]
+        s = np.minimum(self.s[i] + sd * tau + 0.5 * u * tau * tau, self.s[-1])
+        v = np.maximum(sd + u * tau, 0.0)
+        q_s, q_ss = spline.orders_by_joint(s, (1, 2))  # (dof, m)
+        qdd = q_ss * (v * v)
+        qdd += q_s * u
+        qd = q_s
+        qd *= v
+        np.abs(qd, out=qd)
+        qd /= np.asarray(velocity, dtype=float)[:, None]
+        np.abs(qdd, out=qdd)
+        qdd /= np.asarray(acceleration, dtype=float)[:, None]
+        return float(qd.max()), float(qdd.max())
+
 
 def _rest_to_rest_velocities(
     constraints: tuple[object, object], spline: object, gridpoints: FloatArray
@@ -155,33 +179,36 @@ def _rest_to_rest_velocities(
     from toppra.solverwrapper.cy_seidel_solverwrapper import seidelWrapper
 
     solver = seidelWrapper(list(constraints), spline, gridpoints, solve_lp1d=True)
+    solve = solver.solve_stagewise_optim
     stages = len(gridpoints) - 1
     nan = float("nan")
-    controllable = np.zeros((stages + 1, 2))  # rest at the end: K[N] = [0, 0]
+    # the controllable sets as Python floats (the solver returns the same doubles either way)
+    lows = [0.0] * (stages + 1)  # rest at the end: K[N] = [0, 0]
+    highs = [0.0] * (stages + 1)
     upper = np.array([1e-9, -1.0])
     lower = -upper
     solver.setup_solver()
     low, high = 0.0, 0.0
     for i in range(stages - 1, -1, -1):
-        x_upper = solver.solve_stagewise_optim(i, None, upper, nan, nan, low, high)[1]
-        x_lower = solver.solve_stagewise_optim(i, None, lower, nan, nan, low, high)[1]
+        x_upper = float(solve(i, None, upper, nan, nan, low, high)[1])
+        x_lower = float(solve(i, None, lower, nan, nan, low, high)[1])
         if x_lower != x_lower or x_upper != x_upper:  # NaN: not controllable
             return None
         low, high = (0.0 if x_lower < 0 else x_lower), x_upper  # as toppra clamps K
-        controllable[i] = (low, high)
+        lows[i], highs[i] = low, high
     solver.close_solver()
-    if controllable[0, 0] > SMALL or controllable[0, 1] + SMALL < 0.0:
+    if lows[0] > SMALL or highs[0] + SMALL < 0.0:
         return None  # at rest at the start is not controllable
-    deltas = solver.get_deltas()
-    xs = np.zeros(stages + 1)
+    deltas = solver.get_deltas().tolist()
+    xs = [0.0] * (stages + 1)
     direction = np.array([0.0, -1.0])
     solver.setup_solver()
     i = tries = 0
     x = 0.0
     while i < stages:
         direction[0] = -2 * deltas[i]
-        k_low, k_high = controllable[i + 1]
-        u = solver.solve_stagewise_optim(i, None, direction, x, x, k_low, k_high)[0]
+        k_low, k_high = lows[i + 1], highs[i + 1]
+        u = float(solve(i, None, direction, x, x, k_low, k_high)[0])
         if u != u:  # NaN: numerically just infeasible; retry slightly slower (as toppra)
             if tries >= MAX_TRIES:
                 return None
@@ -196,7 +223,7 @@ def _rest_to_rest_velocities(
         i += 1
         xs[i] = x
     solver.close_solver()
-    sd: FloatArray = np.sqrt(xs)
+    sd: FloatArray = np.sqrt(np.array(xs))
     return sd
 
 
@@ -252,9 +279,7 @@ def retime_path(
     # can push the acceleration a few percent over. Measure densely and slow the whole profile
     # down uniformly by k: velocities scale by 1/k, accelerations by 1/k^2.
     dense = np.linspace(0.0, raw_duration, max(2, int(raw_duration * options.check_rate)))
-    _, qd_dense, qdd_dense = profile.evaluate(spline, dense, positions=False)
-    ratio_v = float(np.max(np.abs(qd_dense) / velocity_limits))
-    ratio_a = float(np.max(np.abs(qdd_dense) / acceleration_limits))
+    ratio_v, ratio_a = profile.limit_ratios(spline, dense, velocity_limits, acceleration_limits)
     k = max(1.0, ratio_v, math.sqrt(ratio_a)) * (1.0 + options.margin)
     duration = raw_duration * k
     n = math.ceil(duration / options.step - 1e-9) + 1

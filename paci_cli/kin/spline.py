@@ -199,6 +199,13 @@ class CubicPath:
         interval, powers = self._locate(xs, highest)
         return [self._sum(self._coefficients[o], interval, powers) for o in orders]
 
+    def orders_by_joint(self, positions: FloatArray, orders: tuple[int, ...]) -> list[FloatArray]:
+        """:meth:`orders` laid out (dof, m): the same numbers, without the transposed copies."""
+        xs = np.asarray(positions, dtype=np.float64).ravel()
+        highest = max(self._coefficients[o].shape[0] for o in orders) - 1
+        interval, powers = self._locate(xs, highest)
+        return [self._sum_by_joint(self._coefficients[o], interval, powers) for o in orders]
+
     def _locate(self, xs: FloatArray, degree: int) -> tuple[IntArray, list[FloatArray]]:
         """Interval of each position and its local position's powers 1..``degree``."""
         interval = np.searchsorted(self._x, xs, side="right") - 1
@@ -212,9 +219,14 @@ class CubicPath:
     @staticmethod
     def _sum(c: FloatArray, interval: IntArray, powers: list[FloatArray]) -> FloatArray:
         """The local polynomials of coefficients ``c`` at the located positions, (m, dof)."""
+        return np.ascontiguousarray(CubicPath._sum_by_joint(c, interval, powers).T)
+
+    @staticmethod
+    def _sum_by_joint(c: FloatArray, interval: IntArray, powers: list[FloatArray]) -> FloatArray:
+        """:meth:`_sum` laid out (dof, m)."""
         terms = c.shape[0]
         local_c = np.take(c, interval, axis=2)  # (terms, dof, m)
-        out = local_c[terms - 1] + 0.0  # 0.0 + c: as PPoly sums from 0 (a -0.0 becomes 0.0)
+        out: FloatArray = local_c[terms - 1] + 0.0  # as PPoly sums from 0 (-0.0 becomes 0.0)
         for k in range(1, terms):
             out += local_c[terms - 1 - k] * powers[k - 1]
-        return np.ascontiguousarray(out.T)
+        return out
