@@ -77,14 +77,14 @@ class DaskCluster:
         self.local_workers = local_workers
 
     def run(self, jobs: Sequence[Job], on_row: RowCallback) -> None:
-        """Warm every worker, submit the jobs in small chunks; collect rows as they complete.
+        """Warm every worker, submit the jobs in guided chunks; collect rows as they complete.
 
         A worker imports the libraries and loads the plan once (:func:`warm`, run on every
         worker before the first job). A LocalCluster's workers are forked from this process
         after it has done so, as the process pool's are, so they start warm (spawned workers
-        took ~7 s under load to import the planning libraries again). Chunks of
-        :data:`DASK_CHUNK` executions keep the scheduler's per-task work small beside an
-        execution's while leaving enough tasks to balance the workers.
+        took ~7 s under load to import the planning libraries again). Every Dask task costs
+        ~5-8 ms of CPU across scheduler, client and worker (measured on this 2-core machine),
+        so the jobs go in few, large chunks first and single jobs last (:func:`chunks`).
         """
         import dask
         from distributed import Client, LocalCluster, as_completed
@@ -99,13 +99,17 @@ class DaskCluster:
                     threads_per_worker=1,
                     processes=True,
                     dashboard_address=None,
+                    # the scheduler's HTTP routes (health, metrics) on a free local port: no
+                    # clash with a dashboard already on Dask's default 8787
+                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                 )
         client = Client(cluster if cluster is not None else self.address)
         try:
             if self.local_workers is not None:
                 client.wait_for_workers(self.local_workers)
             client.run(warm, scenarios)
-            futures = client.map(execute_chunk, chunks(jobs, DASK_CHUNK), pure=False)
+            threads = sum(client.nthreads().values())
+            futures = client.map(execute_chunk, chunks(jobs, threads), pure=False)
             for future in as_completed(futures):
                 for row in future.result():
                     on_row(row)
@@ -118,13 +122,24 @@ class DaskCluster:
 LOCAL_CLUSTER_CONFIG = {
     "distributed.worker.multiprocessing-method": "fork",
     "distributed.worker.profile.enabled": False,
-    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.admin.system-monitor.interval": "10s",
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.scheduler.work-stealing": False,
 }
-"""A LocalCluster's settings: workers forked warm; no statistical profiler sampling the
-executions' stacks every 10 ms, a slower system monitor (both cost CPU beside the work)."""
+"""A LocalCluster's settings (only while the command starts it): workers forked warm; no
+statistical profiler sampling the executions' stacks every 10 ms; the event-loop health check
+(20 ms), the memory monitors of workers and nannies (100 ms) and the system monitor (500 ms)
+slowed down; no work stealing (the scheduler queues the tasks and hands them out as workers
+free up, so there is nothing to steal). Measured on an idle LocalCluster of 2 workers: 53 ms
+of CPU per second with Dask's defaults, 12 ms with these."""
 
-DASK_CHUNK = 4
-"""Executions per Dask task (an execution of the paper's campaign is ~30-80 ms of CPU)."""
+CHUNK_LARGEST = 16
+"""Most executions in one Dask task (an execution of the paper's campaign is ~30-80 ms of CPU,
+so a chunk is at most ~1 s of a worker's time)."""
+
+CHUNK_SHARE = 4
+"""A chunk holds at most 1/CHUNK_SHARE of each worker's share of the jobs not yet chunked."""
 
 
 def warm(scenarios: Sequence[Scenario]) -> None:
@@ -137,10 +152,26 @@ def warm(scenarios: Sequence[Scenario]) -> None:
         prepare(scenario)
 
 
-def chunks(jobs: Sequence[Job], size: int) -> list[list[Job]]:
-    """The jobs in order, in lists of at most ``size``."""
+def chunks(jobs: Sequence[Job], workers: int) -> list[list[Job]]:
+    """The jobs in order, in chunks that shrink towards the end (guided self-scheduling).
+
+    Each chunk takes 1/:data:`CHUNK_SHARE` of a worker's share of the jobs left (at most
+    :data:`CHUNK_LARGEST`, at least one): few tasks while there is plenty of work, single
+    executions at the end, so no worker waits long for another's last chunk.
+
+    Args:
+        jobs: the jobs, in submission order.
+        workers: the threads that run them (>= 1).
+    """
     items = list(jobs)
-    return [items[k : k + size] for k in range(0, len(items), size)]
+    out: list[list[Job]] = []
+    start = 0
+    while start < len(items):
+        left = len(items) - start
+        size = max(1, min(CHUNK_LARGEST, left // (CHUNK_SHARE * max(1, workers))))
+        out.append(items[start : start + size])
+        start += size
+    return out
 
 
 def execute_chunk(jobs: Sequence[Job]) -> list[dict[str, Any]]:
