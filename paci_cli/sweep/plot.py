@@ -9,6 +9,7 @@ interval; points with none are crosses at the bottom of the axes.
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -25,9 +26,34 @@ def _value(row: dict[str, Any], key: str) -> float:
         return math.nan
 
 
-def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Path]:
-    """Write ``out.png`` and ``out.svg`` (atomically) and return their paths."""
-    from matplotlib import rc_context
+def plot_sweep(
+    summary: list[dict[str, Any]], out: Path, title: str, parallel: bool = False
+) -> list[Path]:
+    """Write ``out.png`` and ``out.svg`` (atomically) and return their paths.
+
+    Args:
+        summary: the summary rows.
+        out: the files' path without suffix.
+        title: the figure's title.
+        parallel: draw the SVG in a forked copy of this process while this one draws the
+            PNG (only for a process with no other thread, such as the sweep's finisher).
+    """
+    fig = _figure(summary, title)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    png, svg = out.with_suffix(".png"), out.with_suffix(".svg")
+    if parallel and _save_aside(fig, svg):
+        try:
+            _save(fig, png)
+        finally:
+            _reap_aside(fig, svg)
+    else:
+        _save(fig, png)
+        _save(fig, svg)
+    return [png, svg]
+
+
+def _figure(summary: list[dict[str, Any]], title: str) -> Any:
+    """The figure of ``summary``, laid out."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -79,14 +105,59 @@ def plot_sweep(summary: list[dict[str, Any]], out: Path, title: str) -> list[Pat
     # tight_layout leaves a placeholder layout engine, which makes every savefig draw the
     # whole figure once more without output; the layout is done, so no engine at all
     fig.set_layout_engine(None)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    paths = [out.with_suffix(".png"), out.with_suffix(".svg")]
-    for path in paths:
-        tmp = path.with_name(f".{path.name}.tmp")
-        with rc_context({"svg.hashsalt": _SVG_SALT}):  # SVG ids from the content, not random
-            fig.savefig(tmp, format=path.suffix[1:], metadata=_metadata(path.suffix))
-        tmp.replace(path)
-    return paths
+    return fig
+
+
+def _save(fig: Any, path: Path) -> None:
+    """Write ``fig`` to ``path`` (its suffix names the format) through a temporary file."""
+    from matplotlib import rc_context
+
+    tmp = path.with_name(f".{path.name}.tmp")
+    with rc_context({"svg.hashsalt": _SVG_SALT}):  # SVG ids from the content, not random
+        fig.savefig(tmp, format=path.suffix[1:], metadata=_metadata(path.suffix))
+    tmp.replace(path)
+
+
+_ASIDE: dict[int, int] = {}
+"""Forked copies drawing a figure's SVG: pid by id of the figure."""
+
+
+def _save_aside(fig: Any, path: Path) -> bool:
+    """Start writing ``fig`` to ``path`` in a forked copy of this process; False if none."""
+    try:
+        pid = os.fork()
+    except OSError:
+        return False
+    if pid == 0:  # the copy: write the file, report by the exit status, never return
+        code = 1
+        try:
+            _save(fig, path)
+            code = 0
+        finally:
+            os._exit(code)
+    _ASIDE[id(fig)] = pid
+    return True
+
+
+def _reap_aside(fig: Any, path: Path) -> None:
+    """Wait for the copy drawing ``fig``'s file, if any; write the file here if it failed."""
+    pid = _ASIDE.pop(id(fig), None)
+    if pid is None:
+        return
+    _, status = os.waitpid(pid, 0)
+    if not (os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0):
+        _save(fig, path)
+
+
+def warm_up() -> None:
+    """Draw a small figure in both formats into memory: fonts and caches loaded."""
+    import io
+
+    row: dict[str, Any] = {"point": 0, "d": 0.05, "R": 0.1, "mean_time": 1.0, "ci95_low": 0.9}
+    row |= {"ci95_high": 1.1, "few": "False", "completed": 5, "failsafe": 0, "other": 0}
+    fig = _figure([row], "warm-up")
+    for suffix in (".png", ".svg"):
+        fig.savefig(io.BytesIO(), format=suffix[1:], metadata=_metadata(suffix))
 
 
 def _metadata(suffix: str) -> dict[str, Any]:

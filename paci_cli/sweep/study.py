@@ -3,8 +3,10 @@
 :func:`run_study` checks everything before the first execution (the plan, the segments, the
 grid and its size, every grid point's distances, the human, the resume folder), writes
 ``manifest.json``, runs the jobs on an executor (rows appended as they finish), then rewrites
-``results.csv`` in order and writes ``summary.csv`` and the plot. Interrupted, it keeps every
-finished row and writes the summary of what is done.
+``results.csv`` in order and writes ``summary.csv`` and the plot (through a
+:class:`~paci_cli.sweep.finisher.Finisher`, whose helper process prepares the plotting while
+the sweep starts). Interrupted, it keeps every finished row and writes the summary of what is
+done.
 """
 
 from __future__ import annotations
@@ -21,8 +23,9 @@ from paci_cli.human.synth import Obstruction
 from paci_cli.sweep import manifest
 from paci_cli.sweep.execution import OUTCOME_COLUMNS, Job, Scenario, at_point, job_seed
 from paci_cli.sweep.executors import Executor, InProcess
+from paci_cli.sweep.finisher import Finisher, FinishRequest
 from paci_cli.sweep.grid import Grid, distances_of
-from paci_cli.sweep.results import Expected, ResultsFile, summarize, write_summary
+from paci_cli.sweep.results import Expected, ResultsFile
 from paci_cli.sweep.separation import (
     SeparationDistance,
     SeparationParameters,
@@ -114,10 +117,22 @@ def run_study(
         UserError: a bad plan, segment, grid, grid point, human or resume folder; nothing
             runs then.
     """
+    with Finisher() as finisher:  # its helper imports the plotting while the sweep starts
+        return _study(plan_path, out, options, executor, on_row, finisher)
+
+
+def _study(
+    plan_path: Path,
+    out: Path,
+    options: SweepOptions,
+    executor: Executor | None,
+    on_row: RowCallback | None,
+    finisher: Finisher,
+) -> SweepResult:
+    """:func:`run_study`, its summary and plot written by ``finisher``."""
     from paci_cli.plan.io import read_plan
     from paci_cli.plan.robot import robot_for_plan
     from paci_cli.sweep.execution import prepare, subplan
-    from paci_cli.sweep.plot import plot_sweep
 
     if options.repeats < 1:
         raise _refuse("--repeats", "--repeats must be >= 1")
@@ -194,13 +209,10 @@ def run_study(
     def finish() -> tuple[list[dict[str, Any]], list[Path]]:
         """Results in order, summary and plot of every row finished so far."""
         results.close()
-        summary = summarize(results.records(), grid.names, options.seed, extra)
-        write_summary(out / "summary.csv", summary)
-        files = [out / "results.csv", out / "summary.csv", written]
-        if summary:
-            title = f"{plan.task.name}: {', '.join(options.segments)}"
-            files += plot_sweep(summary, out / "execution_time", title)
-        return summary, files
+        title = f"{plan.task.name}: {', '.join(options.segments)}"
+        request = FinishRequest(results.records(), grid.names, options.seed, extra, out, title)
+        summary, outputs = finisher.finish(request)
+        return summary, [out / "results.csv", outputs[0], written, *outputs[1:]]
 
     try:
         (executor or InProcess()).run(jobs, row_done)
