@@ -185,6 +185,16 @@ def load_trace(path: Path, display: str | None = None) -> HumanTrace:
     if info.st_size > MAX_TRACE_BYTES:
         message = f"the trace has {info.st_size} bytes; paci reads at most {MAX_TRACE_BYTES}"
         raise TraceFileError(message, [Diagnostic(name, 0, 0, "file-too-large", message)])
+    try:
+        text: str | None = path.read_bytes().decode("utf-8-sig")
+    except (OSError, ValueError):  # UnicodeDecodeError is a ValueError: reported row by row
+        text = None
+    if text is not None:  # a clean file is read in bulk: the same trace (human/trace_fast.py)
+        from paci_cli.human.trace_fast import clean_trace
+
+        trace = clean_trace(text, name)
+        if trace is not None:
+            return trace
     parts: dict[str, PartTrack] = {}
     events: list[TraceEvent] = []
     last_time = -math.inf

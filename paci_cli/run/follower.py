@@ -223,21 +223,25 @@ class Follower:
         """Advance one control cycle of ``dt`` [s] towards rate ``target_sigma`` ∈ [0, 1]."""
         previous = self.last
         self.still = False
-        if self.done:
+        if self.tau >= self._duration - 1e-12:  # done
             q = self._q[-1]
             self.sigma = 0.0
             self._advance = 0.0
             v = np.zeros_like(q)
             self.last = Command(q.copy(), v, (v - previous.qd) / dt)
             return self.last
-        target = min(1.0, max(0.0, target_sigma)) * dt
+        # min(1.0, max(0.0, σ)): the same value (NaN and -0.0 give +0.0), fewer calls
+        if 0.0 < target_sigma <= 1.0:
+            target = target_sigma * dt
+        else:
+            target = (1.0 if target_sigma > 1.0 else 0.0) * dt
         index = self._index
         on_samples = index is not None and abs(self._step - dt) < 1e-12
         if on_samples and target == dt and abs(self._advance - dt) < 1e-12:
             # full speed on the plan's own samples: the plan keeps the limits itself
             advance = dt
             row = index
-            index = min(index + 1, self._n - 1)  # type: ignore[operator]
+            index = index + 1 if index + 1 < self._n - 1 else self._n - 1  # type: ignore[operator]
             q = self._q[index]
             self.tau = index * self._step
             if row == self._row and index == row + 1:  # type: ignore[operator]

@@ -156,6 +156,8 @@ class OnlineRun:
         """The sensor makes its next sample ahead (the emulated one; a live source does not)."""
         self.quiet = False
         """This cycle had no sensor work: the next segment's run is made in such a cycle."""
+        self._placed: SensorReading | None = None
+        """The sample made ahead whose capsule placements are all made too."""
         self.next_run: SegmentRun | None = None
         """The next segment's run, made ahead in a quiet cycle; begun when its segment starts."""
         self.k = 0
@@ -203,7 +205,9 @@ class OnlineRun:
                 observer.sample(t, reading)
         elif ahead is not None and ahead.sample > reading.sample:
             # its placements, off the cycle that gets it (quiet once they are all made)
-            self.quiet = not self.query.prepare(ahead.capsules)
+            if ahead is self._placed or not self.query.prepare(ahead.capsules):
+                self._placed = ahead
+                self.quiet = True
         else:
             self.quiet = not self.made_ahead  # else the read made a step of the next sample
         q = self.backend.read_state()
@@ -261,11 +265,12 @@ class OnlineRun:
 
     def act(self, t: float, distance: float) -> Command:
         """Costs, switching, the active controller, the motion; command the backend."""
-        command = self.current.step(t, self.step, distance, self.predicted)
+        current = self.current
+        command = current.step(t, self.step, distance, self.predicted)
         self.backend.write_command(command.q, command.qd)
-        self.alarm.update(t, self.current, distance)
+        self.alarm.update(t, current, distance)
         for observer in self.observers:
-            observer.cycle(t, self.current, distance, command)
+            observer.cycle(t, current, distance, command)
         return command
 
     def advance(self, t: float) -> tuple[Status, str] | None:
@@ -300,10 +305,12 @@ class OnlineRun:
     def cycle(self, t: float) -> tuple[Status, str] | None:
         """One control cycle at time ``t`` [s]; the run's end status if it ended."""
         reading, distance = self.sense(t)
-        self.guard(t, reading, distance)
-        stalled = self.confirm(t)
-        if stalled is not None:
-            return "stalled", stalled
+        if self.failsafe_reason is None:
+            self.guard(t, reading, distance)
+        if self.current.is_wait:
+            stalled = self.confirm(t)
+            if stalled is not None:
+                return "stalled", stalled
         self.act(t, distance)
         return self.advance(t)
 
@@ -321,19 +328,23 @@ class OnlineRun:
         paced_from = time.perf_counter()  # pacing: cycle k starts at paced_from + k * step
         collecting = gc.isenabled()
         gc.disable()  # the garbage collector runs at set cycles, not wherever allocations add up
+        clock = time.perf_counter  # diagnostics and pacing only
+        cycle, step, context, timed = self.cycle, self.step, self.context, cycle_times.append
+        paced = self.backend.realtime and not live
+        k = self.k
         try:
             while ended is None:
-                began = time.perf_counter()  # diagnostics and pacing only
-                if self.k % GC_EVERY == GC_EVERY - 1:  # in the cycle the recorder flushes:
-                    gc.collect(_generation(self.k // GC_EVERY))  # young; older ones now and then
-                ended = self.cycle(self.k * self.step)
-                cycle_times.append(time.perf_counter() - began)
-                self.k += 1
-                self.context.cycle = self.k
-                if ended is None and self.backend.realtime and not live:
-                    time.sleep(max(0.0, self.step - (time.perf_counter() - began)))
+                began = clock()
+                if k % GC_EVERY == GC_EVERY - 1:  # in the cycle the recorder flushes:
+                    gc.collect(_generation(k // GC_EVERY))  # young; older ones now and then
+                ended = cycle(k * step)
+                timed(clock() - began)
+                k += 1
+                self.k = context.cycle = k
+                if ended is None and paced:
+                    time.sleep(max(0.0, step - (clock() - began)))
                 elif ended is None and live:  # no drift against the tracker's clock
-                    time.sleep(max(0.0, paced_from + self.k * self.step - time.perf_counter()))
+                    time.sleep(max(0.0, paced_from + k * step - clock()))
         except KeyboardInterrupt:
             ended = "interrupted", "interrupted by the user (Ctrl-C)"
             self.backend.stop()

@@ -39,6 +39,7 @@ class RecorderObserver:
 
     def __init__(self, recorder: RunRecorder) -> None:
         self.recorder = recorder
+        self._row = recorder.cycle
 
     def event(self, record: dict[str, Any]) -> None:
         """Append the event."""
@@ -50,14 +51,15 @@ class RecorderObserver:
 
     def cycle(self, t: float, segment: SegmentRun, distance: float, command: Command) -> None:
         """Append a telemetry row."""
-        self.recorder.cycle(
+        follower = segment.follower
+        self._row(
             t,
             segment.segment.id,
             segment.active_name,
             segment.costs,
             distance,
-            segment.follower.progress(),
-            segment.follower.sigma,
+            follower.progress(),
+            follower.sigma,
             command.q,
         )
 

@@ -1,9 +1,10 @@
 """The run directory: events.jsonl, telemetry.csv, sensed.csv and summary.json (DESIGN §5).
 
-Files grow in a hidden staging folder beside the run directory as the run goes: telemetry rows,
-sensor samples and events are buffered as numbers and formatted and written in bulk every
-``flush_every`` cycles (formatting is most of a recorder's cost; off the control cycle it does
-not set its latency). When the run ends the summary is written there too, and the whole
+Files grow in a hidden staging folder beside the run directory as the run goes: a telemetry
+row is formatted in its cycle (a few microseconds: less work than buffering its numbers and
+formatting them later, and no cycle formats hundreds of rows), sensor samples and events are
+buffered and formatted at the flush, and everything is written in bulk every ``flush_every``
+cycles. When the run ends the summary is written there too, and the whole
 folder takes the place of the run directory with one rename (the previous run is renamed aside
 first and removed only after). So at every moment the run directory holds either the previous
 run or the new one, whole: a SIGKILL or Ctrl-C at any point never mixes two runs, and a run
@@ -48,9 +49,6 @@ def _json_value(value: Any) -> Any:
         return None
     return value
 
-
-_Row = tuple[float, str, str, dict[str, float], float, float, float, list[float]]
-"""A buffered telemetry row: time, segment, controller, costs, separation, progress, rate, q."""
 
 _SENSED = "," + ",".join(["%.4f"] * 7) + "\n"
 """A sensed.csv row after its time and part name: both ends [m] and the radius [m]."""
@@ -129,12 +127,14 @@ class RunRecorder:
         self.sensed.write("time,part,x1,y1,z1,x2,y2,z2,radius\n")
         self.flush_every = flush_every
         self.cycles = 0
-        self._rows: list[_Row] = []
+        self._text: list[str] = []
+        """Telemetry rows formatted since the last flush."""
         self._samples: list[tuple[float, tuple[str, ...], Any]] = []
         self._events: list[dict[str, Any]] = []
         self._heads: dict[tuple[tuple[str, ...], bool], tuple[str, tuple[str, ...]]] = {}
         self._tail = ",".join(["%.9f"] * len(joint_names)) + "\n"
         self._last_q: list[float] | None = None
+        """The joints of the last row, whose text is ``_last_q_text``."""
         self._last_q_text = ""
 
     def event(self, record: dict[str, Any]) -> None:
@@ -164,50 +164,57 @@ class RunRecorder:
         rate: float,
         q: Any,
     ) -> None:
-        """Buffer one telemetry row as numbers; rows are formatted in bulk when flushed.
+        """Format one telemetry row (joints to 1e-9 rad); the text is written when flushed.
+
+        A row formatted as it comes costs less than its numbers buffered and formatted at the
+        flush (no copies of the costs and joints, one pass), and no cycle formats many rows.
 
         Args:
             t: time [s].
             segment: the segment's id.
             controller: the active controller.
-            costs: each controller's cost (copied).
+            costs: each controller's cost.
             separation: robot-human distance [m] (inf: nobody sensed).
             progress: fraction of the path done [0, 1].
             rate: path rate σ [-].
             q: the commanded joints [rad].
         """
-        self._rows.append(
-            (t, segment, controller, dict(costs), separation, progress, rate, q.tolist())
-        )
+        known = not math.isinf(separation)
+        key = (tuple(costs), known)
+        head = self._heads.get(key)
+        if head is None:
+            head = self._head(*key)
+        text, present = head
+        if known:
+            row = text % (
+                t,
+                segment,
+                controller,
+                *map(costs.__getitem__, present),
+                separation,
+                progress,
+                rate,
+            )
+        else:
+            row = text % (
+                t,
+                segment,
+                controller,
+                *map(costs.__getitem__, present),
+                progress,
+                rate,
+            )
+        # joints to 1e-9 rad, so that the finite differences of the commanded positions (the
+        # accelerations a drive sees) are not swamped by rounding; a robot at rest repeats its
+        # row, formatted once
+        joints = q.tolist()
+        if joints != self._last_q:
+            self._last_q = joints
+            self._last_q_text = self._tail % tuple(joints)
+        self._text.append(row + self._last_q_text)
         self.cycles += 1
         if self.cycles % self.flush_every == 0:
             self.flush()
-
-    def _format_rows(self) -> str:
-        """The buffered rows as telemetry.csv text (joints to 1e-9 rad, see below)."""
-        out: list[str] = []
-        append = out.append
-        head_of = self._head
-        tail = self._tail
-        last_q, last_text = self._last_q, self._last_q_text
-        for t, segment, controller, costs, separation, progress, rate, q in self._rows:
-            known = not math.isinf(separation)
-            head, present = head_of(tuple(costs), known)
-            values: list[Any] = [t, segment, controller]
-            values += [costs[c] for c in present]
-            if known:
-                values.append(separation)
-            values.append(progress)
-            values.append(rate)
-            # joints to 1e-9 rad, so that the finite differences of the commanded positions
-            # (the accelerations a drive sees) are not swamped by rounding; a robot at rest
-            # repeats its row, formatted once
-            if q != last_q:
-                last_q, last_text = q, tail % tuple(q)
-            append(head % tuple(values) + last_text)
-        self._last_q, self._last_q_text = last_q, last_text
-        self._rows.clear()
-        return "".join(out)
 
     def sample(self, t: float, names: tuple[str, ...], capsules: Any) -> None:
         """Record a new sensor sample as the robot saw it (noise included).
@@ -222,12 +229,15 @@ class RunRecorder:
         """The buffered samples as sensed.csv text."""
         out = []
         for t, names, capsules in self._samples:
-            rows = np.hstack(
-                [capsules.starts, capsules.ends, np.asarray(capsules.radii).reshape(-1, 1)]
-            ).tolist()
             stamp = f"{t:.3f},"
-            for name, row in zip(names, rows, strict=True):
-                out.append(stamp + name + _SENSED % tuple(row))
+            for name, start, end, radius in zip(  # the doubles np.hstack would join
+                names,
+                np.asarray(capsules.starts, dtype=float).tolist(),
+                np.asarray(capsules.ends, dtype=float).tolist(),
+                np.asarray(capsules.radii, dtype=float).tolist(),
+                strict=True,
+            ):
+                out.append(stamp + name + _SENSED % (*start, *end, radius))
         self._samples.clear()
         return "".join(out)
 
@@ -242,7 +252,8 @@ class RunRecorder:
                 "".join(json.dumps(e, separators=(",", ":")) + "\n" for e in self._events)
             )
             self._events.clear()
-            self.telemetry.write(self._format_rows())
+            self.telemetry.write("".join(self._text))
+            self._text.clear()
             self.sensed.write(self._format_samples())
             self.telemetry.flush()
             self.events.flush()
