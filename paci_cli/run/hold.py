@@ -59,8 +59,9 @@ def fast_forward(run: OnlineRun, limit: int) -> int:
     """Run the held cycles from cycle ``run.k`` on at once, at most ``limit``; their number.
 
     Called after a cycle that rested without ending the run. Each cycle run here is counted
-    as the loop counts one (``run.k``, the context's cycle, a cycle time: the time spent here
-    shared between them).
+    as the loop counts one (``run.k``, the context's cycle, its cycle time). When an observer
+    is told cycle by cycle (a recorder), each cycle also senses as a full one does — the same
+    sample, whose successor the sensor then makes ahead — so no cycle's latency grows.
     """
     began = time.perf_counter()  # diagnostics only
     count = _held(run, min(limit, MAX_HELD))
@@ -80,25 +81,32 @@ def fast_forward(run: OnlineRun, limit: int) -> int:
         else:
             bulk.append(held)
     first = run.k
+    context = run.context
+    cycle_times = context.diagnostics.cycle_times
+    context.diagnostics.held_cycles += count
     if each:
         for k in range(first, first + count):
+            t = k * step
+            run.sense(t)
             segment.hold(step, 1)
+            run.k = context.cycle = k + 1  # as the loop counts a cycle that ended
             write(command.q, command.qd)
             for observer in each:
-                observer.cycle(k * step, segment, distance, command)
+                observer.cycle(t, segment, distance, command)
+            now = time.perf_counter()
+            cycle_times.append(now - began)
+            began = now
     else:
         segment.hold(step, count)
+        run.k = context.cycle = first + count
         for _ in range(count):
             write(command.q, command.qd)
     if bulk:
         times = [k * step for k in range(first, first + count)]
         for held in bulk:
             held(times, segment, distance, command)
-    run.k += count
-    run.context.cycle = run.k
-    diagnostics = run.context.diagnostics
-    diagnostics.held_cycles += count
-    diagnostics.cycle_times.extend([(time.perf_counter() - began) / count] * count)
+    if not each:
+        cycle_times.extend([(time.perf_counter() - began) / count] * count)
     return count
 
 
@@ -171,7 +179,7 @@ def before(end: float, k: int, step: float, limit: int) -> int:
     return count
 
 
-def cycle_times(first: int, count: int, step: float) -> FloatArray:
+def times_of(first: int, count: int, step: float) -> FloatArray:
     """The times [s] of ``count`` cycles from cycle ``first`` on: ``k * step``, as the loop's."""
     return cast("FloatArray", np.arange(first, first + count) * step)
 
@@ -194,57 +202,47 @@ def _segment_holds(segment: SegmentRun, k: int, count: int, step: float) -> int:
             delays.append(delay)
     else:
         delays *= count
-    times = cycle_times(k, count, step)
+    times = times_of(k, count, step)
     if not controller.committed and not _clear(segment, delays[0], delays[-1]):
         count = _no_switch(segment, times, delays)
     return controller.rests(times[:count], segment.sensed, delays[:count]) if count else 0
-
-
-def _costs(segment: SegmentRun, delay: float) -> list[float] | None:
-    """:meth:`SegmentRun._evaluate`'s costs at ``delay`` [s], in table order.
-
-    ``None`` when a controller is twice in the table.
-    """
-    distance = segment.sensed
-    floor = MIN_DISTANCE if distance < MIN_DISTANCE else distance
-    inverse = 0.0 if math.isinf(distance) else 1.0 / floor
-    failures = segment.failures
-    costs = [
-        base + dist * inverse + per_delay * delay + FAILURE_PENALTY * failures.get(name, 0)
-        for name, base, dist, per_delay in segment.table
-    ]
-    return costs if len(costs) == len(segment.costs) else None
 
 
 def _clear(segment: SegmentRun, first: float, last: float) -> bool:
     """True when no switch can come at any delay between ``first`` and ``last`` [s].
 
     A switch needs a challenger cheaper than ``current - (SWITCH_MARGIN·|current| + 0.01)``.
-    Each cost is affine in the delay, and so is that bound while the active cost keeps its
-    sign: when every challenger clears it at both ends by ``CLEAR`` of the terms' size, it
-    clears it in between, with far more room than the rounding of any cycle's costs.
+    Each cost, ``(C_base + C_dist/d) + C_delay·delay + penalty`` with the first and last terms
+    the same floats every cycle, is affine in the delay, and so is that bound while the active
+    cost keeps its sign: when every challenger clears it at both ends by ``CLEAR`` of the
+    terms' size, it clears it in between, with far more room than any cycle's rounding.
     """
-    names = [name for name, _, _, _ in segment.table]
-    if segment.active_name not in names:
-        return False
-    active = names.index(segment.active_name)
-    scale = 1.0 + sum(abs(b) + abs(d) / MIN_DISTANCE for _, b, d, _ in segment.table)
-    scale += sum(abs(p) for _, _, _, p in segment.table) * max(abs(first), abs(last))
-    scale += FAILURE_PENALTY * sum(segment.failures.values())
-    room = CLEAR * scale
-    signs = set()
+    distance = segment.sensed
+    floor = MIN_DISTANCE if distance < MIN_DISTANCE else distance  # as SegmentRun._evaluate
+    inverse = 0.0 if math.isinf(distance) else 1.0 / floor
+    failures = segment.failures
+    active_name = segment.active_name
+    terms = [
+        (name == active_name, base + dist * inverse, per, FAILURE_PENALTY * failures.get(name, 0))
+        for name, base, dist, per in segment.table
+    ]
+    if sum(active for active, _, _, _ in terms) != 1 or len(terms) != len(segment.costs):
+        return False  # the active one outside the table, or a controller twice in it
+    span = max(abs(first), abs(last))
+    room = CLEAR * (1.0 + sum(abs(a) + abs(p) * span + abs(f) for _, a, p, f in terms))
+    positive = None
     for delay in (first, last):
-        costs = _costs(segment, delay)
-        if costs is None or not all(map(math.isfinite, costs)):
+        costs = [(active, a + p * delay + f) for active, a, p, f in terms]
+        current = next(c for active, c in costs if active)
+        if not all(math.isfinite(c) for _, c in costs) or not abs(current) > room:
             return False
-        current = costs[active]
-        if abs(current) <= room:
+        if positive is not None and positive != (current > 0):
             return False
-        signs.add(current > 0)
+        positive = current > 0
         bound = current - (SWITCH_MARGIN * abs(current) + 0.01)
-        if any(c - bound <= room for i, c in enumerate(costs) if i != active):
+        if any(not c - bound > room for active, c in costs if not active):
             return False
-    return len(signs) == 1
+    return True
 
 
 def _no_switch(segment: SegmentRun, times: FloatArray, delays: list[float]) -> int:

@@ -223,6 +223,26 @@ def prepare(scenario: Scenario) -> tuple[Plan, RobotModel, HumanTrace]:
     return part, robot, trace
 
 
+_AT_POINT: dict[tuple[int, tuple[tuple[str, float], ...]], tuple[Plan, Plan]] = {}
+
+
+def plan_at(base: Plan, values: dict[str, float]) -> Plan:
+    """:func:`at_point` of ``base``, made once per grid point in a process.
+
+    The repeats of a point share it (a run never changes its plan). The cache keeps ``base``
+    alive beside each entry, so an id is never reused for another plan while it exists.
+    """
+    key = (id(base), tuple(values.items()))
+    cached = _AT_POINT.get(key)
+    if cached is not None and cached[0] is base:
+        return cached[1]
+    plan = at_point(base, values)
+    if len(_AT_POINT) > 256:
+        _AT_POINT.clear()
+    _AT_POINT[key] = (base, plan)
+    return plan
+
+
 def execute(job: Job) -> dict[str, Any]:
     """Run one execution and return its results row (every ending gives one)."""
     from paci_cli.run.loop import RunOptions, simulate
@@ -247,7 +267,7 @@ def execute(job: Job) -> dict[str, Any]:
     try:
         clock = AlertClock(1.0 / scenario.rate)
         result = simulate(
-            at_point(base, job.values),
+            plan_at(base, job.values),
             robot,
             trace,
             scenario.sensor.with_seed(job.seed),
