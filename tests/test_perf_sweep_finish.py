@@ -129,3 +129,25 @@ def test_the_sweeps_process_never_imports_the_plotting(tmp_path: Path) -> None:
     assert out["matplotlib"] is False
     assert "execution_time.png" in out["files"]
     assert (tmp_path / "execution_time.svg").stat().st_size > 0
+
+
+def test_a_row_interrupted_while_it_is_written_is_kept(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from paci_cli.sweep.results import Expected, ResultsFile
+
+    columns = ["point", "repeat", "seed", "status"]
+    expected = {(0, 0): Expected(5, {}), (0, 1): Expected(6, {})}
+    results = ResultsFile(tmp_path / "results.csv", columns, expected, resume=False)
+    results.append({"point": 0, "repeat": 1, "seed": 6, "status": "completed"})
+
+    def interrupted(fd: int) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("paci_cli.sweep.results.os.fsync", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        results.append({"point": 0, "repeat": 0, "seed": 5, "status": "completed"})
+    monkeypatch.undo()
+    results.close()  # as the study does on Ctrl-C
+    text = (tmp_path / "results.csv").read_text()
+    assert text == "point,repeat,seed,status\n0,0,5,completed\n0,1,6,completed\n"

@@ -152,12 +152,16 @@ class ResultsFile:
         return None
 
     def append(self, row: dict[str, Any]) -> None:
-        """Write one row and make it durable."""
+        """Write one row and make it durable.
+
+        The row is kept before it is written, so that Ctrl-C arriving during the write (or
+        the fsync) still leaves it in the file that :meth:`close` rewrites.
+        """
         cells = [_cell(row.get(k, "")) for k in self.columns]
+        self.rows[(int(row["point"]), int(row["repeat"]))] = cells
         self.writer.writerow(cells)
         self.handle.flush()
         os.fsync(self.handle.fileno())
-        self.rows[(int(row["point"]), int(row["repeat"]))] = cells
 
     def close(self) -> None:
         """Close the file and rewrite it in (point, repeat) order (atomically)."""
