@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import TYPE_CHECKING, ClassVar
+from typing import ClassVar
 
 from paci_cli.controllers.base import Controller, Situation
-
-if TYPE_CHECKING:
-    from paci_cli.kin.robot import FloatArray
 
 
 class AllowedContact(Controller):
@@ -29,12 +25,6 @@ class AllowedContact(Controller):
     def resting(self, situation: Situation) -> bool:
         """Always: the robot stays still."""
         return self._updates_as(AllowedContact)
-
-    def rests(self, times: FloatArray, distance: float, delays: Sequence[float]) -> int:
-        """Every cycle, as :meth:`resting` says."""
-        if type(self).resting is not AllowedContact.resting:
-            return super().rests(times, distance, delays)
-        return len(times) if self._updates_as(AllowedContact) else 0
 
     def terminate(self, now: float) -> None:
         """Safety checks are restored."""
